@@ -20,7 +20,17 @@ enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
 
+// The pair loop calls these once per pair; a call would cost more than the
+// arithmetic (GCC at -O2 otherwise keeps pair_resistance out of line).
+#if defined(__GNUC__)
+#define LUBCONTACT_INLINE inline __attribute__((always_inline))
+#else
+#define LUBCONTACT_INLINE inline
+#endif
+
 /* ---- lubrication resistance series, written from one sphere's side ----
+   (the forms of docs/pair_lubcontact.rst; pair_resistance() below is their
+   symmetric mean, rearranged for speed, and the unit tests compare the two)
    a: radius of that sphere, beta = a_other / a, xi = h_eff / a,
    L = ln(1/xi).  The squeeze and shear series carry a length, the pump
    series is dimensionless (it multiplies pi eta d^3).                      */
@@ -67,35 +77,104 @@ inline double pump_series_kim_karrila(double beta, double xi, double L)
    and the forces are exactly equal and opposite.  For equal spheres this is
    the one-sided series.
      F_i      = -6 pi eta [ squeeze (dv.n) n + shear (I - nn) dv ]
-     T_i,pump = -pi eta pump (I - nn)(w_i - w_j) = -T_j,pump                 */
+     T_i,pump = -pi eta pump (I - nn)(w_i - w_j) = -T_j,pump              */
 struct Resistance {
   double squeeze = 0.0;    // length
   double shear = 0.0;      // length
   double pump = 0.0;       // length^3
 };
 
-inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubrication level,
-                                  PumpForm form)
+/* That mean, multiplied out in the two radii a_1 <= a_2 (s = a_1 + a_2,
+   L_k = ln(a_k / h)), is a few h-independent coefficients:
+     squeeze = c_sq / h + c_sq1 L_1 + c_sq2 L_2 + c_sqh h (L_1 + L_2)
+     shear   = (c_sh + c_shh h) (L_1 + L_2)
+     pump    = (c_pu1 + c_pu1h h) L_1 + (c_pu2 + c_pu2h h) L_2
+   so a pair costs one logarithm and one division.  The radii are put in a
+   fixed order first, so swapping i and j gives bitwise the same numbers.
+   The unit tests hold these to the one-sided series above.               */
+struct ResistanceCoefficients {
+  double a1 = -1.0, a2 = -1.0;    // the radii they belong to (a1 <= a2)
+  PumpForm form = PumpForm::Seed;
+  double log_p = 0.0, l_diff = 0.0;    // ln(a1 a2), ln(a1 / a2)
+  double sq = 0.0, sq1 = 0.0, sq2 = 0.0, sqh = 0.0;
+  double sh = 0.0, shh = 0.0;
+  double pu1 = 0.0, pu1h = 0.0, pu2 = 0.0, pu2h = 0.0;
+};
+
+inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form)
+{
+  ResistanceCoefficients c;
+  const double a1 = (ai < aj) ? ai : aj, a2 = (ai < aj) ? aj : ai;
+  c.a1 = a1;
+  c.a2 = a2;
+  c.form = form;
+  const double p = a1 * a2, q = a1 * a1 + a2 * a2;
+  const double s_inv = 1.0 / (a1 + a2);
+  const double s2_inv = s_inv * s_inv, s3_inv = s2_inv * s_inv, s4_inv = s2_inv * s2_inv;
+  c.log_p = std::log(p);
+  c.l_diff = (a1 == a2) ? 0.0 : std::log(a1 / a2);
+
+  // squeeze: a1^2 a2^2 / (s^2 h) + P2 (a1^2 L1 + a2^2 L2) / (10 s^3) + P4 h (L1 + L2) / (42 s^4)
+  const double p2 = q + 7.0 * p;
+  const double p4 = q * q + 18.0 * p * q - 31.0 * p * p;
+  c.sq = p * p * s2_inv;
+  c.sq1 = 0.1 * p2 * a1 * a1 * s3_inv;
+  c.sq2 = 0.1 * p2 * a2 * a2 * s3_inv;
+  c.sqh = p4 * s4_inv / 42.0;
+
+  // shear: 2 a1 a2 (2 q + p) (L1 + L2) / (15 s^3) + 2 P4' h (L1 + L2) / (375 s^4)
+  const double p4_shear = 16.0 * q * q - 45.0 * p * q + 26.0 * p * p;
+  c.sh = (2.0 / 15.0) * p * (2.0 * q + p) * s3_inv;
+  c.shh = (2.0 / 375.0) * p4_shear * s4_inv;
+
+  // pump: the mean of the two sides' series, each times its d_k^3
+  if (form == PumpForm::Seed) {
+    c.pu1 = 0.4 * a1 * a1 * a1 * a2 * (4.0 * a1 + a2) * s2_inv;
+    c.pu2 = 0.4 * a2 * a2 * a2 * a1 * (4.0 * a2 + a1) * s2_inv;
+    c.pu1h = 0.016 * a1 * a1 * s3_inv *
+        (((32.0 * a1 - 33.0 * a2) * a1 + 83.0 * a2 * a2) * a1 + 43.0 * a2 * a2 * a2);
+    c.pu2h = 0.016 * a2 * a2 * s3_inv *
+        (((32.0 * a2 - 33.0 * a1) * a2 + 83.0 * a1 * a1) * a2 + 43.0 * a1 * a1 * a1);
+  } else {
+    c.pu1 = 1.6 * a1 * a1 * a1 * a2 * s_inv;
+    c.pu2 = 1.6 * a2 * a2 * a2 * a1 * s_inv;
+    c.pu1h = 0.064 * a1 * a1 * s2_inv * (8.0 * a1 * a1 + 6.0 * p + 33.0 * a2 * a2);
+    c.pu2h = 0.064 * a2 * a2 * s2_inv * (8.0 * a2 * a2 + 6.0 * p + 33.0 * a1 * a1);
+  }
+  return c;
+}
+
+inline bool coefficients_match(const ResistanceCoefficients &c, double ai, double aj,
+                               PumpForm form)
+{
+  return c.form == form && ((ai < aj) ? (c.a1 == ai && c.a2 == aj) : (c.a1 == aj && c.a2 == ai));
+}
+
+// The resistances at gap h_eff from the coefficients of the pair's radii.
+LUBCONTACT_INLINE Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff,
+                                                 Lubrication level)
 {
   Resistance r;
   if (level == Lubrication::None) return r;
-  const double xi_i = h_eff / ai, xi_j = h_eff / aj;
-  const double L_i = -std::log(xi_i), L_j = -std::log(xi_j);
-  const double beta_i = aj / ai, beta_j = ai / aj;
-  r.squeeze = 0.5 * (squeeze_series(ai, beta_i, xi_i, L_i) + squeeze_series(aj, beta_j, xi_j, L_j));
+  const double h = h_eff, h_inv = 1.0 / h_eff;
+  const double l_sum = c.log_p + 2.0 * std::log(h_inv);    // L_1 + L_2
+  const double l1 = 0.5 * (l_sum + c.l_diff), l2 = 0.5 * (l_sum - c.l_diff);
+  r.squeeze = c.sq * h_inv + c.sq1 * l1 + c.sq2 * l2 + c.sqh * h * l_sum;
   if (level == Lubrication::Squeeze) return r;
-  r.shear = 0.5 * (shear_series(ai, beta_i, xi_i, L_i) + shear_series(aj, beta_j, xi_j, L_j));
-  const double di3 = 8.0 * ai * ai * ai, dj3 = 8.0 * aj * aj * aj;
-  if (form == PumpForm::Seed)
-    r.pump = 0.5 * (di3 * pump_series_seed(beta_i, xi_i, L_i) +
-                    dj3 * pump_series_seed(beta_j, xi_j, L_j));
-  else
-    r.pump = 0.5 * (di3 * pump_series_kim_karrila(beta_i, xi_i, L_i) +
-                    dj3 * pump_series_kim_karrila(beta_j, xi_j, L_j));
+  r.shear = (c.sh + c.shh * h) * l_sum;
+  r.pump = (c.pu1 + c.pu1h * h) * l1 + (c.pu2 + c.pu2h * h) * l2;
   return r;
 }
 
-/* ---- small vector helpers ---- */
+inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubrication level,
+                                  PumpForm form)
+{
+  return evaluate_resistance(resistance_coefficients(ai, aj, form), h_eff, level);
+}
+
+/* ---- small vector helpers ----
+   Components are written out rather than looped over: at -O2 GCC then keeps
+   the small arrays of the pair loop in registers.                          */
 
 inline double dot3(const double a[3], const double b[3])
 {
@@ -122,23 +201,32 @@ inline void surface_tangential_velocity(const double vr[3], const double n[3],
                           ai * wi[2] + aj * wj[2]};
   double wxn[3];
   cross3(wsum, n, wxn);
-  for (int k = 0; k < 3; k++) dvt[k] = vr[k] - vn * n[k] - wxn[k];
+  dvt[0] = vr[0] - vn * n[0] - wxn[0];
+  dvt[1] = vr[1] - vn * n[1] - wxn[1];
+  dvt[2] = vr[2] - vn * n[2] - wxn[2];
 }
 
 /* ---- frictional contact (linear springs, Coulomb cap) ---- */
 
 // Keep the history in the current tangent plane without changing its length.
+// The plane turns little per step, so the length-restoring factor
+// sqrt(|u|^2 / (|u|^2 - (u.n)^2)) is nearly always taken from its series
+// (error below 1e-15 when x = (u.n)^2/|u|^2 < 1e-5), saving a sqrt and a
+// division on the common path.
 inline void rotate_history_into_plane(double u[3], const double n[3])
 {
   const double before = dot3(u, u);
   if (before == 0.0) return;
   const double un = dot3(u, n);
-  for (int k = 0; k < 3; k++) u[k] -= un * n[k];
-  const double after = dot3(u, u);
-  if (after > 0.0) {
-    const double scale = std::sqrt(before / after);
-    for (int k = 0; k < 3; k++) u[k] *= scale;
-  }
+  u[0] -= un * n[0];
+  u[1] -= un * n[1];
+  u[2] -= un * n[2];
+  const double x = un * un / before;
+  if (x >= 1.0) return;    // u was along n: nothing of it lies in the plane
+  const double scale = (x < 1e-5) ? 1.0 + x * (0.5 + 0.375 * x) : std::sqrt(1.0 / (1.0 - x));
+  u[0] *= scale;
+  u[1] *= scale;
+  u[2] *= scale;
 }
 
 /* Tangential spring F_t = -k_t u, capped at mu |F_n|.  When the cap binds
@@ -147,15 +235,19 @@ inline void rotate_history_into_plane(double u[3], const double n[3])
 inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3],
                                      double ft[3])
 {
-  for (int k = 0; k < 3; k++) ft[k] = -kt * u[k];
-  const double ft_mag = std::sqrt(dot3(ft, ft));
+  ft[0] = -kt * u[0];
+  ft[1] = -kt * u[1];
+  ft[2] = -kt * u[2];
+  const double ft_sq = dot3(ft, ft);
   const double cap = mu * fn_mag;
-  if (ft_mag <= cap) return false;
-  const double scale = (ft_mag > 0.0) ? cap / ft_mag : 0.0;
-  for (int k = 0; k < 3; k++) {
-    ft[k] *= scale;
-    u[k] = -ft[k] / kt;
-  }
+  if (ft_sq <= cap * cap) return false;    // sticking: no sqrt needed
+  const double scale = cap / std::sqrt(ft_sq);
+  ft[0] *= scale;
+  ft[1] *= scale;
+  ft[2] *= scale;
+  u[0] *= scale;
+  u[1] *= scale;
+  u[2] *= scale;
   return true;
 }
 

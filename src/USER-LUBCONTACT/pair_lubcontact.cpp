@@ -119,6 +119,20 @@ void PairLubContact::compute(int eflag, int vflag)
   const int newton_pair = force->newton_pair;
   const auto level = static_cast<Lubrication>(lubrication_level);
   const auto form = static_cast<PumpForm>(pump_form);
+  const int ntypes1 = atom->ntypes + 1;
+  type_pairs.resize(ntypes1 * ntypes1);
+  for (int it = 1; it < ntypes1; it++)
+    for (int jt = 1; jt < ntypes1; jt++) {
+      TypePair &tp = type_pairs[it * ntypes1 + jt];
+      tp.hmin = hmin[it][jt];
+      tp.hmax = hmax[it][jt];
+      tp.six_pi_eta = 6.0 * PI * eta[it][jt];
+      tp.pi_eta = PI * eta[it][jt];
+      tp.kn = kn[it][jt];
+      tp.kt = kt[it][jt];
+      tp.mu = mu[it][jt];
+      tp.krep = krep[it][jt];
+    }
 
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
@@ -132,6 +146,10 @@ void PairLubContact::compute(int eflag, int vflag)
     const int i = ilist[ii];
     const int itype = type[i];
     const double ai = radius[i];
+    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
+    const double vi[3] = {v[i][0], v[i][1], v[i][2]};
+    const double wi[3] = {omega[i][0], omega[i][1], omega[i][2]};
+    double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};    // summed, stored once
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     int *touch = firsttouch[i];
@@ -139,66 +157,71 @@ void PairLubContact::compute(int eflag, int vflag)
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
+      TypePair &tp = type_pairs[itype * ntypes1 + type[j]];
       const double aj = radius[j];
-      double *u = &allhistory[SIZE_HISTORY * jj];
+      double *history = &allhistory[SIZE_HISTORY * jj];
 
-      const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double del[3] = {xi[0] - x[j][0], xi[1] - x[j][1], xi[2] - x[j][2]};
       const double rsq = dot3(del, del);
       const double radsum = ai + aj;
-      const double hcut = hmax[itype][jtype];
+      const double hcut = tp.hmax;
       if (rsq >= (radsum + hcut) * (radsum + hcut)) {
         touch[jj] = 0;
-        u[0] = u[1] = u[2] = 0.0;
+        history[0] = history[1] = history[2] = 0.0;
         continue;
       }
 
       const double r = std::sqrt(rsq);
       const double rinv = 1.0 / r;
       const double h = r - radsum;
-      const double h_eff = (h > hmin[itype][jtype]) ? h : hmin[itype][jtype];
+      const double h_eff = (h > tp.hmin) ? h : tp.hmin;
       const double n[3] = {del[0] * rinv, del[1] * rinv, del[2] * rinv};
-      const double vr[3] = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+      const double vr[3] = {vi[0] - v[j][0], vi[1] - v[j][1], vi[2] - v[j][2]};
+      const double wj[3] = {omega[j][0], omega[j][1], omega[j][2]};
       const double vn = dot3(vr, n);    // dh/dt
       double dvt[3];
-      surface_tangential_velocity(vr, n, omega[i], omega[j], ai, aj, dvt);
+      surface_tangential_velocity(vr, n, wi, wj, ai, aj, dvt);
 
       // lubrication: squeeze along n, shear on the surface velocity, pump torque
-      const Resistance res = pair_resistance(ai, aj, h_eff, level, form);
-      const double six_pi_eta = 6.0 * PI * eta[itype][jtype];
-      const double flub_n = -six_pi_eta * res.squeeze * vn;    // along n
-      double flub_t[3];
-      for (int k = 0; k < 3; k++) flub_t[k] = -six_pi_eta * res.shear * dvt[k];
+      if (!coefficients_match(tp.resistance, ai, aj, form))
+        tp.resistance = resistance_coefficients(ai, aj, form);
+      const Resistance res = evaluate_resistance(tp.resistance, h_eff, level);
+      const double flub_n = -tp.six_pi_eta * res.squeeze * vn;    // along n
+      const double shear_coeff = -tp.six_pi_eta * res.shear;
+      const double flub_t[3] = {shear_coeff * dvt[0], shear_coeff * dvt[1], shear_coeff * dvt[2]};
 
       // contact: linear springs, Coulomb cap, history in the tangent plane
       double fc_n = 0.0, evdwl = 0.0;
       double fc_t[3] = {0.0, 0.0, 0.0};
       if (h < 0.0) {
         const double delta = -h;
-        if (delta > overlap_limit * 2.0 * std::fmin(ai, aj))
-          unstable("overlap", i, j, h);
-        fc_n = kn[itype][jtype] * delta;
+        if (delta > overlap_limit * 2.0 * (ai < aj ? ai : aj)) unstable("overlap", i, j, h);
+        fc_n = tp.kn * delta;
         touch[jj] = 1;
+        double u[3] = {history[0], history[1], history[2]};
         if (update_history) {
           rotate_history_into_plane(u, n);
-          for (int k = 0; k < 3; k++) u[k] += dvt[k] * dt;
+          u[0] += dvt[0] * dt;
+          u[1] += dvt[1] * dt;
+          u[2] += dvt[2] * dt;
         }
-        tangential_contact_force(kt[itype][jtype], mu[itype][jtype], fc_n, u, fc_t);
-        if (eflag) evdwl = contact_energy(kn[itype][jtype], kt[itype][jtype], delta, u);
+        tangential_contact_force(tp.kt, tp.mu, fc_n, u, fc_t);
+        history[0] = u[0];
+        history[1] = u[1];
+        history[2] = u[2];
+        if (eflag) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
       } else {
         touch[jj] = 0;
-        u[0] = u[1] = u[2] = 0.0;
+        history[0] = history[1] = history[2] = 0.0;
       }
 
       // repulsion, regularised like the lubrication
-      const double frep = (krep[itype][jtype] > 0.0) ? repulsion_force(krep[itype][jtype], h_eff) : 0.0;
+      const double frep = (tp.krep > 0.0) ? repulsion_force(tp.krep, h_eff) : 0.0;
 
       const double fnormal = flub_n + fc_n + frep;
-      double fpair[3], ftan[3];
-      for (int k = 0; k < 3; k++) {
-        ftan[k] = flub_t[k] + fc_t[k];
-        fpair[k] = fnormal * n[k] + ftan[k];
-      }
+      const double ftan[3] = {flub_t[0] + fc_t[0], flub_t[1] + fc_t[1], flub_t[2] + fc_t[2]};
+      const double fpair[3] = {fnormal * n[0] + ftan[0], fnormal * n[1] + ftan[1],
+                               fnormal * n[2] + ftan[2]};
       if (!std::isfinite(fpair[0] + fpair[1] + fpair[2])) unstable("non-finite force", i, j, h);
 
       // torques: lever arm of the tangential forces, plus the pump couple
@@ -206,22 +229,27 @@ void PairLubContact::compute(int eflag, int vflag)
       cross3(n, ftan, nxft);
       double pump_torque[3] = {0.0, 0.0, 0.0};
       if (res.pump > 0.0) {
-        const double dw[3] = {omega[i][0] - omega[j][0], omega[i][1] - omega[j][1],
-                              omega[i][2] - omega[j][2]};
+        const double dw[3] = {wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]};
         const double dwn = dot3(dw, n);
-        const double pi_eta_pump = PI * eta[itype][jtype] * res.pump;
-        for (int k = 0; k < 3; k++) pump_torque[k] = -pi_eta_pump * (dw[k] - dwn * n[k]);
+        const double pi_eta_pump = tp.pi_eta * res.pump;
+        pump_torque[0] = -pi_eta_pump * (dw[0] - dwn * n[0]);
+        pump_torque[1] = -pi_eta_pump * (dw[1] - dwn * n[1]);
+        pump_torque[2] = -pi_eta_pump * (dw[2] - dwn * n[2]);
       }
 
-      for (int k = 0; k < 3; k++) {
-        f[i][k] += fpair[k];
-        torque[i][k] += -ai * nxft[k] + pump_torque[k];
-      }
+      fi[0] += fpair[0];
+      fi[1] += fpair[1];
+      fi[2] += fpair[2];
+      ti[0] += pump_torque[0] - ai * nxft[0];
+      ti[1] += pump_torque[1] - ai * nxft[1];
+      ti[2] += pump_torque[2] - ai * nxft[2];
       if (newton_pair || j < nlocal) {
-        for (int k = 0; k < 3; k++) {
-          f[j][k] -= fpair[k];
-          torque[j][k] += -aj * nxft[k] - pump_torque[k];
-        }
+        f[j][0] -= fpair[0];
+        f[j][1] -= fpair[1];
+        f[j][2] -= fpair[2];
+        torque[j][0] -= pump_torque[0] + aj * nxft[0];
+        torque[j][1] -= pump_torque[1] + aj * nxft[1];
+        torque[j][2] -= pump_torque[2] + aj * nxft[2];
       }
 
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fpair[0], fpair[1], fpair[2],
@@ -238,7 +266,7 @@ void PairLubContact::compute(int eflag, int vflag)
         record.fc_n = fc_n;
         record.frep = frep;
         record.contact = (h < 0.0);
-        record.below_hmin = (h < hmin[itype][jtype]);
+        record.below_hmin = (h < tp.hmin);
         for (int k = 0; k < 3; k++) {
           record.del[k] = del[k];
           record.n[k] = n[k];
@@ -249,6 +277,12 @@ void PairLubContact::compute(int eflag, int vflag)
         for (auto observer : observers) observer->observe(record);
       }
     }
+    f[i][0] += fi[0];
+    f[i][1] += fi[1];
+    f[i][2] += fi[2];
+    torque[i][0] += ti[0];
+    torque[i][1] += ti[1];
+    torque[i][2] += ti[2];
   }
 
   if (vflag_fdotr) virial_fdotr_compute();

@@ -20,6 +20,8 @@ PairStyle(lubcontact,PairLubContact);
 
 #include "pair.h"
 
+#include "lubcontact_kernels.h"
+
 #include <string>
 #include <vector>
 
@@ -100,6 +102,16 @@ class PairLubContact : public Pair {
   // per type pair coefficients
   double **eta, **hmin, **hmax, **kn, **kt, **mu, **krep;
   double *maxrad_type;    // largest radius of each type, for the cutoff
+
+  // what the pair loop reads per type pair, in one contiguous row (refilled
+  // each pass, since fix adapt may change the coefficients), with the
+  // resistance coefficients of the radii last seen: with one radius per type
+  // (the usual case) those are computed once
+  struct TypePair {
+    double hmin, hmax, six_pi_eta, pi_eta, kn, kt, mu, krep;
+    LubContact::ResistanceCoefficients resistance;
+  };
+  std::vector<TypePair> type_pairs;
 
   double dt;
   class FixNeighHistory *fix_history;

@@ -246,6 +246,20 @@ TEST(History, FollowsRotatingNormalWithoutDrift)
   EXPECT_NEAR(norm(u) / len0, 1.0, 1e-12);
 }
 
+// The length-restoring factor comes from its series for small turns and
+// from the square root otherwise; both sides of the switch keep |u| exactly.
+TEST(History, SeriesAndExactRescaleAgreeAtTheSwitch)
+{
+  for (double x : {1e-8, 0.9e-5, 1.1e-5, 1e-3}) {
+    const double th = std::asin(std::sqrt(x));    // (u.n)^2 / |u|^2 = x
+    const double n[3] = {std::sin(th), 0.0, std::cos(th)};
+    double u[3] = {3e-4, 0.0, 0.0};
+    rotate_history_into_plane(u, n);
+    EXPECT_NEAR(norm(u) / 3e-4, 1.0, 2e-15) << "x=" << x;
+    EXPECT_LT(std::fabs(dot3(u, n)), 1e-15 * 3e-4) << "x=" << x;
+  }
+}
+
 /* ------------------------------------------------------------------------ */
 /* tangential contact with Coulomb cap                                       */
 

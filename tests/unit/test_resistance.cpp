@@ -224,30 +224,32 @@ TEST(PairResistance, SymmetricUnderSwapBitwise)
 // (the notes' forms are not symmetric term by term, section 8).
 TEST(PairResistance, UnequalIsMeanOfBothSides)
 {
-  const double di = 1.0, dj = 1.4;
-  const double ai = di / 2, aj = dj / 2;
-  for (double g : kGapOverA) {
-    const double h = g * ai;
-    const ld sq = 0.5L * (ref_squeeze(di, dj, h) + ref_squeeze(dj, di, h));
-    const ld sh = 0.5L * (ref_shear(di, dj, h) + ref_shear(dj, di, h));
-    const ld pu_seed = 0.5L * (std::pow((ld)di, 3) * ref_pump_seed(di, dj, h) +
-                               std::pow((ld)dj, 3) * ref_pump_seed(dj, di, h));
-    const ld pu_kk = 0.5L * (std::pow((ld)di, 3) * ref_pump_kk(di, dj, h) +
-                             std::pow((ld)dj, 3) * ref_pump_kk(dj, di, h));
-    const Resistance rs = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed);
-    const Resistance rk = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::KimKarrila);
-    EXPECT_LT(rel(rs.squeeze, sq), kRelTol) << "h/a=" << g;
-    EXPECT_LT(rel(rs.shear, sh), kRelTol) << "h/a=" << g;
-    EXPECT_LT(rel(rs.pump, pu_seed), kRelTol) << "h/a=" << g;
-    EXPECT_LT(rel(rk.squeeze, sq), kRelTol) << "h/a=" << g;
-    EXPECT_LT(rel(rk.shear, sh), kRelTol) << "h/a=" << g;
-    EXPECT_LT(rel(rk.pump, pu_kk), kRelTol) << "h/a=" << g;
-    // the leading, singular squeeze term is the symmetric a*^2/h; the rest is
-    // O(ln(1/xi)) and so a fraction O(xi ln(1/xi)) of it
-    const ld astar = ai * (ld)aj / (ai + (ld)aj);
-    EXPECT_NEAR(static_cast<double>(rs.squeeze * h / (astar * astar)), 1.0,
-                1.5 * g * std::log(1.0 / g))
-        << "h/a=" << g;
+  const double di = 1.0;
+  for (double dj : {1.4, 0.6, 3.0}) {
+    const double ai = di / 2, aj = dj / 2;
+    for (double g : kGapOverA) {
+      const double h = g * ai;
+      const ld sq = 0.5L * (ref_squeeze(di, dj, h) + ref_squeeze(dj, di, h));
+      const ld sh = 0.5L * (ref_shear(di, dj, h) + ref_shear(dj, di, h));
+      const ld pu_seed = 0.5L * (std::pow((ld)di, 3) * ref_pump_seed(di, dj, h) +
+                                 std::pow((ld)dj, 3) * ref_pump_seed(dj, di, h));
+      const ld pu_kk = 0.5L * (std::pow((ld)di, 3) * ref_pump_kk(di, dj, h) +
+                               std::pow((ld)dj, 3) * ref_pump_kk(dj, di, h));
+      const Resistance rs = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed);
+      const Resistance rk = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::KimKarrila);
+      EXPECT_LT(rel(rs.squeeze, sq), kRelTol) << "h/a=" << g;
+      EXPECT_LT(rel(rs.shear, sh), kRelTol) << "h/a=" << g;
+      EXPECT_LT(rel(rs.pump, pu_seed), kRelTol) << "h/a=" << g;
+      EXPECT_LT(rel(rk.squeeze, sq), kRelTol) << "h/a=" << g;
+      EXPECT_LT(rel(rk.shear, sh), kRelTol) << "h/a=" << g;
+      EXPECT_LT(rel(rk.pump, pu_kk), kRelTol) << "h/a=" << g;
+      // the leading, singular squeeze term is the symmetric a*^2/h; the rest is
+      // O(ln(1/xi)) and so a fraction O(xi ln(1/xi)) of it
+      const ld astar = ai * (ld)aj / (ai + (ld)aj);
+      EXPECT_NEAR(static_cast<double>(rs.squeeze * h / (astar * astar)), 1.0,
+                  1.5 * g * std::log(1.0 / g))
+          << "h/a=" << g;
+    }
   }
 }
 
@@ -260,11 +262,11 @@ TEST(PairResistance, EqualSpheresEqualOneSidedSeries)
       const Resistance rs = pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed);
       const Resistance rk = pair_resistance(a, a, h, Lubrication::Full, PumpForm::KimKarrila);
       const double d3 = 8.0 * a * a * a;
-      // exactly the one-sided series (mean of two identical numbers) ...
-      EXPECT_EQ(rs.squeeze, squeeze_series(a, 1.0, xi, L));
-      EXPECT_EQ(rs.shear, shear_series(a, 1.0, xi, L));
-      EXPECT_EQ(rs.pump, d3 * pump_series_seed(1.0, xi, L));
-      EXPECT_EQ(rk.pump, d3 * pump_series_kim_karrila(1.0, xi, L));
+      // the one-sided series (mean of two identical numbers), to round-off ...
+      EXPECT_LT(rel(rs.squeeze, squeeze_series(a, 1.0, xi, L)), 1e-14);
+      EXPECT_LT(rel(rs.shear, shear_series(a, 1.0, xi, L)), 1e-14);
+      EXPECT_LT(rel(rs.pump, d3 * pump_series_seed(1.0, xi, L)), 1e-14);
+      EXPECT_LT(rel(rk.pump, d3 * pump_series_kim_karrila(1.0, xi, L)), 1e-14);
       // ... which are the notes' formulas (d^3 times a_pu for the pump)
       const ld d = 2.0L * a;
       EXPECT_LT(rel(rs.squeeze, ref_squeeze(d, d, h)), kRelTol);

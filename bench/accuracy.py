@@ -1,0 +1,248 @@
+"""Accuracy against cost: one setting varied at a time through the shear-reversal
+protocol (examples/reversal/in.reversal), error against the sweep's most
+resolved run, plotted against wall time per unit strain.
+
+    /usr/bin/python3 bench/accuracy.py [--N 200] [--seeds 1 2] [--jobs 2] [--only dt St ...]
+
+Each run is the whole protocol at small scale (pre-shear 1.5, rest 0.5,
+reversed 0.6, in units of gdot t); from it come
+  steady shear   relative viscosity eta_r = sigma_xy / (eta gdot), contact share
+                 sigma^c_xy / sigma_xy and Z_c, averaged over the second half
+                 of the pre-shear;
+  the transient  height (over the steady sigma_xy) and strain of the sigma^l_xy
+                 peak after reversal, depth and strain of the total-stress minimum.
+The sweeps, around the base (dt 1e-3, St 0.1, k_n 2e4, h_max 0.05, full):
+  dt     5e-4 .. 3e-3 (up to failure)           reference: the smallest
+  St     0.1, 0.03, 0.01 (gdot = St / 10 here)  reference: the smallest
+  kn     2e3 .. 2e5, dt = 1e-3 sqrt(2e4 / k_n) (at most 2e-3), k_t = 2/7 k_n
+                                                reference: the stiffest
+  hmax   0.05, 0.1                              reference: 0.1
+  level  squeeze only, full                     reference: full
+Errors are relative, per metric (strains compared in log), and each run's
+steady and transient errors are the means of their metrics' errors. Seeds are
+averaged before comparing. Runs go `jobs` at a time; the cost is the wall time
+of one run (one core) per unit of gdot t, rest included.
+Writes bench/results/accuracy.csv, accuracy_runs.csv and accuracy.png.
+"""
+
+import argparse
+import concurrent.futures
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lcbench  # noqa: E402
+
+sys.path.insert(0, os.path.join(lcbench.REPO, "python"))
+from lubcontact import analysis  # noqa: E402
+
+DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
+PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)
+ETA = 0.1
+BASE = dict(dt=1e-3, St=0.1, kn=2e4, hmax=0.05, level="full")
+
+
+def kn_dt(kn):
+    return min(2e-3, 1e-3 * math.sqrt(2e4 / kn))
+
+
+SWEEPS = {
+    "dt": dict(values=[5e-4, 1e-3, 2e-3, 2.5e-3, 3e-3], reference=5e-4),
+    "St": dict(values=[0.1, 0.03, 0.01], reference=0.01),
+    "kn": dict(values=[2e3, 6e3, 2e4, 6e4, 2e5], reference=2e5),
+    "hmax": dict(values=[0.05, 0.1], reference=0.1),
+    "level": dict(values=["squeeze", "full"], reference="full"),
+}
+
+
+def settings_of(sweep, value):
+    s = dict(BASE)
+    s[sweep] = value
+    if sweep == "kn":
+        s["dt"] = kn_dt(value)
+    return s
+
+
+def key_of(s):
+    return f"dt{s['dt']:g}_St{s['St']:g}_kn{s['kn']:g}_hmax{s['hmax']:g}_{s['level']}"
+
+
+def run_protocol(s, N, seed, workdir):
+    """One run; returns (metrics dict or None when it failed, wall seconds, message)."""
+    key = key_of(s)
+    params = os.path.join(workdir, f"{key}.lubcontact")
+    kt = 2.0 / 7.0 * s["kn"]
+    with open(params, "w") as f:
+        f.write("# eta h_min h_max k_n k_t mu_p k_rep (bench/accuracy.py)\n"
+                f"bench {ETA} 0.001 {s['hmax']} {s['kn']} {kt} 0.2 0.0\n")
+    # the deck's pair_style line, with the sweep's lubrication level
+    with open(os.path.join(DECK_DIR, "in.reversal")) as f:
+        deck = f.read()
+    deck, count = re.subn(r"^pair_style\s+lubcontact\s*$",
+                          f"pair_style lubcontact lubrication {s['level']}", deck, flags=re.M)
+    if count != 1:
+        raise RuntimeError("examples/reversal/in.reversal: no plain 'pair_style lubcontact' line")
+    deck_path = os.path.join(DECK_DIR, f".bench-{key}-s{seed}.reversal")
+    with open(deck_path, "w") as f:
+        f.write(deck)
+    out = os.path.join(workdir, f"{key}_s{seed}.dat")
+    variables = dict(PROTOCOL, N=N, seed=seed, gdot=s["St"] / 10.0, dt=s["dt"], params=params,
+                     set="bench", out=out, pdf_prefix=os.path.join(workdir, f"pdf_{key}_s{seed}"))
+    args = [lcbench.launcher(), "-in", deck_path, "-log", "none", "-screen", "none", "-nocite"]
+    for k, v in variables.items():
+        args += ["-var", k, str(v)]
+    start = time.time()
+    try:
+        proc = subprocess.run(args, cwd=DECK_DIR, env=lcbench.ENV, capture_output=True, text=True)
+    finally:
+        os.remove(deck_path)
+    wall = time.time() - start
+    text = proc.stdout + proc.stderr
+    if proc.returncode != 0 or "ERROR" in text:
+        message = next((l for l in text.splitlines() if "ERROR" in l), f"exit {proc.returncode}")
+        return None, wall, message.strip()
+    return metrics(analysis.read_table(out), s["St"] / 10.0), wall, ""
+
+
+def metrics(table, gdot):
+    s_steady = analysis.steady_mean(table, "s")
+    rev = analysis.reversed_phase(table)
+    peak_strain, peak_value = analysis.peak(rev["strain"], rev["s_l"], lo=1e-5, hi=0.1)
+    min_strain, min_value = analysis.minimum(rev["strain"], rev["s"], lo=1e-4, hi=1.0)
+    return dict(eta_r=s_steady / (ETA * gdot), contact_share=analysis.steady_mean(table, "s_c") / s_steady,
+                Zc=analysis.steady_mean(table, "Zc"), peak_l=peak_value / s_steady,
+                peak_l_strain=peak_strain, min_s=min_value / s_steady, min_s_strain=min_strain)
+
+
+STEADY = ("eta_r", "contact_share", "Zc")
+TRANSIENT = ("peak_l", "peak_l_strain", "min_s", "min_s_strain")
+
+
+def relative_error(metric, value, reference):
+    if metric.endswith("_strain"):
+        return abs(math.log(value / reference))
+    return abs(value - reference) / abs(reference)
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    for ax, which in zip(axes, ("steady_error", "transient_error")):
+        for sweep in SWEEPS:
+            sel = [r for r in rows if r["sweep"] == sweep and not r["is_reference"]
+                   and r["failed"] == 0]
+            if not sel:
+                continue
+            line, = ax.plot([r["wall_s_per_strain"] for r in sel], [r[which] for r in sel], "o",
+                            label=sweep)
+            for r in sel:
+                ax.annotate(str(r["value"]), (r["wall_s_per_strain"], r[which]), fontsize=6,
+                            xytext=(3, 2), textcoords="offset points", color=line.get_color())
+        front = pareto([r for r in rows if r["failed"] == 0 and not r["is_reference"]], which)
+        ax.plot([r["wall_s_per_strain"] for r in front], [r[which] for r in front], "k--", lw=0.8,
+                label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall seconds per unit strain (one core)")
+        ax.set_ylabel(which.replace("_", " ") + " (relative)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"wrote {os.path.relpath(path, lcbench.REPO)}")
+
+
+def pareto(rows, which):
+    """Runs no other run beats in both cost and error, by increasing cost."""
+    front, best = [], math.inf
+    for r in sorted(rows, key=lambda r: r["wall_s_per_strain"]):
+        if r[which] < best:
+            front.append(r)
+            best = r[which]
+    return front
+
+
+def same_columns(rows):
+    names = list(dict.fromkeys(k for r in rows for k in r))
+    return [{k: r.get(k, float("nan")) for k in names} for r in rows]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--N", type=int, default=200)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--only", nargs="+", choices=sorted(SWEEPS), default=list(SWEEPS))
+    args = parser.parse_args(argv)
+    workdir = os.path.join(lcbench.RESULTS, "accuracy-runs")
+    os.makedirs(workdir, exist_ok=True)
+    runs = {}    # key -> settings; shared settings (the base) run once
+    for sweep in args.only:
+        for value in SWEEPS[sweep]["values"]:
+            s = settings_of(sweep, value)
+            runs[key_of(s)] = s
+    tasks = [(key, seed) for key in runs for seed in args.seeds]
+    # most expensive first, so the pool ends evenly
+    tasks.sort(key=lambda t: -1.0 / (runs[t[0]]["dt"] * runs[t[0]]["St"]))
+    results = {}
+    t0 = time.time()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = {pool.submit(run_protocol, runs[key], args.N, seed, workdir): (key, seed)
+                   for key, seed in tasks}
+        for n, future in enumerate(concurrent.futures.as_completed(futures), 1):
+            key, seed = futures[future]
+            results[key, seed] = future.result()
+            m, wall, message = results[key, seed]
+            print(f"accuracy: {n}/{len(tasks)} {key} seed {seed}: {wall:.0f} s"
+                  f"{' FAILED ' + message[:120] if m is None else ''} "
+                  f"({time.time() - t0:.0f} s elapsed)", flush=True)
+
+    total_strain = PROTOCOL["pre_strain"] + PROTOCOL["rest_strain"] + PROTOCOL["post_strain"]
+    run_rows, averaged = [], {}
+    for key in runs:
+        per_seed = [results[key, seed] for seed in args.seeds]
+        for seed, (m, wall, message) in zip(args.seeds, per_seed):
+            run_rows.append(dict(key=key, seed=seed, wall_s=wall, failed=int(m is None),
+                                 message=message[:160], **(m or {})))
+        ok = [m for m, _, _ in per_seed if m is not None]
+        averaged[key] = (None if len(ok) < len(per_seed) else
+                         {k: float(np.mean([m[k] for m in ok])) for k in ok[0]},
+                         float(np.median([w for _, w, _ in per_seed])) / total_strain)
+    rows = []
+    for sweep in args.only:
+        ref = averaged[key_of(settings_of(sweep, SWEEPS[sweep]["reference"]))][0]
+        for value in SWEEPS[sweep]["values"]:
+            s = settings_of(sweep, value)
+            m, cost = averaged[key_of(s)]
+            row = dict(sweep=sweep, value=value, dt=s["dt"], St=s["St"], kn=s["kn"],
+                       hmax=s["hmax"], level=s["level"], wall_s_per_strain=cost,
+                       failed=int(m is None), is_reference=int(value == SWEEPS[sweep]["reference"]))
+            if m is not None and ref is not None:
+                errors = {k: relative_error(k, m[k], ref[k]) for k in STEADY + TRANSIENT}
+                row.update({k: m[k] for k in STEADY + TRANSIENT})
+                row.update({f"err_{k}": e for k, e in errors.items()})
+                row["steady_error"] = float(np.mean([errors[k] for k in STEADY]))
+                row["transient_error"] = float(np.mean([errors[k] for k in TRANSIENT]))
+            rows.append(row)
+            print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                            for k, v in row.items()), flush=True)
+    comment = (f"bench/accuracy.py {' '.join(argv or sys.argv[1:])}\n{lcbench.machine()}\n"
+               f"N {args.N}, phi 0.54, seeds {args.seeds}, protocol {PROTOCOL}; base {BASE}")
+    # rows of failed runs lack the metric columns: give every row every column
+    run_rows, rows = same_columns(run_rows), same_columns(rows)
+    lcbench.write_csv(os.path.join(lcbench.RESULTS, "accuracy_runs.csv"), run_rows, comment)
+    lcbench.write_csv(os.path.join(lcbench.RESULTS, "accuracy.csv"), rows, comment)
+    plottable = [r for r in rows if not math.isnan(r.get("steady_error", float("nan")))]
+    plot(plottable, os.path.join(lcbench.RESULTS, "accuracy.png"))
+    return rows
+
+
+if __name__ == "__main__":
+    main()

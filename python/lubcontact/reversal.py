@@ -1,19 +1,33 @@
 """Shear-reversal ensemble driver: run realisations, average, draw, report.
 
-    /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--realisations R]
-                                            [--jobs J] [--out DIR]
+    /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
+                                            [--realisations R] [--jobs J] [--out DIR]
+                                            [--override VAR VALUE] [--cost]
 
 Each realisation is examples/reversal/in.reversal run by lmp_lubcontact with
 its own seed (its own packing); J of them run at once, one MPI rank each.
-The ensemble is run at two shear rates to show rate independence. Results:
-DIR/<rate>/r<seed>.dat (raw), DIR/mean_<rate>.csv, DIR/fig1*.png, DIR/figA*.png
-and DIR/report.md.
+
+--figure 1 (the default): the base case at two shear rates (rate
+independence). Results: DIR/gdot_<rate>/r<seed>.dat (raw), DIR/mean_gdot_<rate>.csv,
+DIR/fig1a_stress.png, fig1b_lubrication.png, fig1c_microstructure.png (Fig. 1),
+DIR/figA1_Z_Ac.png and figA2a_pdf_h.png (appendix), DIR/snapshot_{steady,rest,
+reversed}.png (dump image of realisation 1) and DIR/report.md.
+
+--figure 2a|2b|2c (also --sweep hmin|mu|repulsion) and --figure 3: the sweeps
+of the paper's Figs. 2 and 3 at the scale's fastest rate, one ensemble per
+parameter set of potentials/ness_sun.lubcontact (table SWEEPS). Results:
+DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
+(Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md.
+
+--cost: times examples/reversal/in.cost at the scale's N and fastest rate on
+one core and prints the core-hour estimate of the scale's Fig. 1 protocol.
 """
 
 import argparse
 import concurrent.futures
 import csv
 import os
+import re
 import subprocess
 import sys
 import time
@@ -34,6 +48,46 @@ SCALES = {
                   rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8),
 }
 
+# The sweeps of Figs. 2 and 3: one ensemble per case (parameter set of
+# potentials/ness_sun.lubcontact, label, changed settings), at the scale's
+# fastest rate.  column: what the panel draws; norm: each case scaled by its
+# own steady total stress ("own") or by the base case's ("base").
+# Repulsion: the same sigma_r/sigma_c needs k_rep in proportion to the rate
+# (see the parameter file), hence a list per scale.
+SWEEPS = {
+    "2a": dict(name="hmin", title="asperity length scale h_min (in d)", column="s_l",
+               norm="own", xlog=True,
+               cases=[("hmin_1e-4", "1e-4", {}), ("hmin_3e-4", "3e-4", {}), ("base", "1e-3", {}),
+                      ("hmin_3e-3", "3e-3", {}), ("hmin_1e-2", "1e-2", {})]),
+    "2b": dict(name="mu", title="friction coefficient mu_p", column="s", norm="base", xlog=False,
+               cases=[("mu_0", "0", {}), ("mu_0.1", "0.1", {}), ("base", "0.2", {}),
+                      ("mu_0.5", "0.5", {}), ("mu_1", "1", {})]),
+    "2c": dict(name="repulsion", title="repulsion k_rep", column="s", norm="base", xlog=False,
+               cases={"quick": [("base", "0", {}), ("rep_1e-7", "1e-7", {}),
+                                ("rep_1e-6", "1e-6", {}), ("rep_1e-5", "1e-5", {})],
+                      "paper": [("base", "0", {}), ("rep_1e-8", "1e-8", {}),
+                                ("rep_1e-7", "1e-7", {}), ("rep_1e-6", "1e-6", {})]}),
+    "3": dict(name="stabilised", title="large k_rep: full rest (a), rest 0.01 (b)", column="s",
+              norm="own", xlog=False,
+              cases={"quick": [("rep_1e-5", "full rest", {}),
+                               ("rep_1e-5", "rest 0.01", {"rest_strain": 0.01})],
+                     "paper": [("rep_1e-6", "full rest", {}),
+                               ("rep_1e-6", "rest 0.01", {"rest_strain": 0.01})]}),
+}
+SWEEP_ALIASES = {spec["name"]: fig for fig, spec in SWEEPS.items()}
+
+
+def sweep_cases(figure, scale):
+    """[(key, set, label, settings changes)] of a sweep at a scale; keys are unique."""
+    cases = SWEEPS[figure]["cases"]
+    if isinstance(cases, dict):
+        cases = cases[scale]
+    out = []
+    for set_name, label, changes in cases:
+        key = set_name + "".join(f"_{k}{v:g}" for k, v in sorted(changes.items()))
+        out.append((key, set_name, label, dict(changes)))
+    return out
+
 
 def launcher():
     build = os.environ.get("LUBCONTACT_BUILD_DIR", os.path.join(REPO, "build"))
@@ -41,8 +95,10 @@ def launcher():
         return dict(line.strip().split("=", 1) for line in f if "=" in line)["launcher"]
 
 
-def run_one(settings, rate, seed, outdir, extra=()):
-    """One realisation; returns (seed, output file, wall seconds)."""
+def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+    """One realisation; returns (seed, output file, wall seconds).
+
+    image_prefix: also render the dump-image snapshots <prefix>_{steady,rest,reversed}.png."""
     os.makedirs(outdir, exist_ok=True)
     out = os.path.join(outdir, f"r{seed}.dat")
     args = [launcher(), "-in", "in.reversal", "-log", os.path.join(outdir, f"log.r{seed}"),
@@ -52,30 +108,109 @@ def run_one(settings, rate, seed, outdir, extra=()):
     for key in ("N", "phi", "dt", "pre_strain", "rest_strain", "post_strain", "npoints",
                 "per_decade"):
         args += ["-var", key, str(settings[key])]
+    if image_prefix:
+        args += ["-var", "images", "yes", "-var", "image_prefix", image_prefix]
     args += list(extra)
     start = time.time()
     subprocess.run(args, cwd=DECK_DIR, check=True)
     return seed, out, time.time() - start
 
 
-def run_ensemble(settings, outdir, realisations, jobs, extra=()):
-    """All realisations at every rate; returns {rate: [tables]}."""
-    tasks = [(rate, seed) for rate in settings["rates"] for seed in range(1, realisations + 1)]
-    results = {rate: [] for rate in settings["rates"]}
+def run_cases(cases, realisations, jobs):
+    """Every realisation of every case, J at a time; returns {key: [tables]}.
+
+    A case is a dict: key, settings, rate, dir (its output folder), extra (-var
+    words for the deck) and optionally image_prefix (snapshots of seed 1)."""
+    tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
+    results = {case["key"]: [] for case in cases}
     done = 0
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run_one, settings, rate, seed,
-                               os.path.join(outdir, f"gdot_{rate:g}"), extra): rate
-                   for rate, seed in tasks}
+        futures = {pool.submit(run_one, case["settings"], case["rate"], seed, case["dir"],
+                               case.get("extra", ()),
+                               case.get("image_prefix") if seed == 1 else None): case["key"]
+                   for case, seed in tasks}
         for future in concurrent.futures.as_completed(futures):
-            rate = futures[future]
+            key = futures[future]
             seed, out, wall = future.result()
-            results[rate].append(analysis.read_table(out))
+            results[key].append(analysis.read_table(out))
             done += 1
-            print(f"reversal: {done}/{len(tasks)} done (gdot {rate:g}, seed {seed}, "
+            print(f"reversal: {done}/{len(tasks)} done ({key}, seed {seed}, "
                   f"{wall:.0f} s; {time.time() - t0:.0f} s elapsed)", flush=True)
     return results
+
+
+def average_cases(cases, tables, outdir):
+    """Ensemble means of every case, written as outdir/mean_<key>.csv; returns {key: mean}."""
+    means = {}
+    for case in cases:
+        means[case["key"]], _ = analysis.average_tables(tables[case["key"]])
+        write_csv(os.path.join(outdir, f"mean_{case['key']}.csv"), means[case["key"]])
+    return means
+
+
+def protocol_steps(settings, rate):
+    """Timesteps of one realisation of in.reversal at a rate, as the deck rounds them."""
+    per = rate * settings["dt"]
+    n = settings["npoints"]
+    pre = n * round(settings["pre_strain"] / (per * n))
+    rest = n * round(settings["rest_strain"] / (per * n))
+    log_part = round(0.1 / per)        # the log-spaced points run up to strain 0.1
+    post = log_part + n * round((settings["post_strain"] - 0.1) / (per * n))
+    return pre + rest + post
+
+
+def core_hours(settings, seconds_per_step, realisations=None):
+    """Core-hours of the scale's Fig. 1 protocol (every rate, R realisations) at a
+    measured cost per step on one core (the rest phase costs as much as shear)."""
+    r = realisations or settings["realisations"]
+    steps = sum(protocol_steps(settings, rate) for rate in settings["rates"])
+    return steps * r * seconds_per_step / 3600.0
+
+
+LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def loop_time(log_text):
+    """(seconds, procs, steps, atoms) of the last run in a LAMMPS log."""
+    found = LOOP_TIME.findall(log_text)
+    if not found:
+        raise ValueError("no 'Loop time' line in the log")
+    seconds, procs, steps, atoms = found[-1]
+    return float(seconds), int(procs), int(steps), int(atoms)
+
+
+def measure_cost(settings, outdir, steps=500, warmup=200):
+    """Run examples/reversal/in.cost at the scale's N and fastest rate on one core;
+    returns a dict with the measurement and the core-hour estimate."""
+    os.makedirs(outdir, exist_ok=True)
+    log = os.path.join(outdir, "log.cost")
+    rate = max(settings["rates"])
+    args = [launcher(), "-in", "in.cost", "-log", log, "-screen", "none", "-nocite",
+            "-var", "N", str(settings["N"]), "-var", "phi", str(settings["phi"]),
+            "-var", "gdot", str(rate), "-var", "dt", str(settings["dt"]),
+            "-var", "steps", str(steps), "-var", "warmup", str(warmup)]
+    subprocess.run(args, cwd=DECK_DIR, check=True)
+    with open(log) as f:
+        seconds, procs, nsteps, atoms = loop_time(f.read())
+    per_step = seconds / nsteps
+    return dict(N=atoms, procs=procs, steps=nsteps, seconds=seconds, seconds_per_step=per_step,
+                gdot=rate, steps_per_realisation={f"{r:g}": protocol_steps(settings, r)
+                                                  for r in settings["rates"]},
+                realisations=settings["realisations"],
+                core_hours=core_hours(settings, per_step),
+                date=time.strftime("%Y-%m-%d %H:%M"), host=os.uname().nodename)
+
+
+def cost_text(cost):
+    """The core-hour estimate as a sentence, from a measure_cost() result."""
+    steps = ", ".join(f"{n:.3g} at gdot {r}" for r, n in cost["steps_per_realisation"].items())
+    return (f"Paper-scale cost: {cost['steps']} steps of in.cost at N = {cost['N']}, gdot "
+            f"{cost['gdot']:g}, on {cost['procs']} core took {cost['seconds']:.2f} s "
+            f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}). "
+            f"One realisation of the protocol is {steps} steps; "
+            f"{cost['realisations']} realisations per rate make about "
+            f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed).")
 
 
 def write_csv(path, table):
@@ -85,6 +220,13 @@ def write_csv(path, table):
         writer.writerow(names)
         for row in zip(*(table[n] for n in names)):
             writer.writerow([f"{v:.6g}" for v in row])
+
+
+def ratio(a, b):
+    """a / b, with inf (or nan for 0/0) instead of an error when b is 0."""
+    if b == 0:
+        return float("nan") if a == 0 else float("inf") * np.sign(a)
+    return a / b
 
 
 def measurements(mean, settings):
@@ -112,108 +254,165 @@ def measurements(mean, settings):
     m["P_l_min_strain"], m["P_l_min"] = analysis.minimum(strain, rev["P_l"], lo=1e-5, hi=0.1)
     m["s_min_strain"], m["s_min"] = analysis.minimum(strain, rev["s"], lo=1e-3)
     m["A_xy_sign_change_strain"] = analysis.first_crossing(strain, rev["A_xy"])
+    m["s_l_at_1e-3"] = analysis.value_at(strain, rev["s_l"], 1e-3)
+    m["rep_ratio"] = ratio(analysis.steady_mean(mean, "s_r"), analysis.steady_mean(mean, "s_c"))
+    m["h_steady"] = analysis.steady_mean(mean, "h")
+    m["h_end_rest"] = float(mean["h"][rest][-1])
+    m["s_end_share"] = float(rev["s"][-1] / s_bar)
     m["Zc_end"] = float(rev["Zc"][-1])
     m["s_c_end_share"] = float(rev["s_c"][-1] / s_bar)
     return m
 
 
-def figures(means, settings, outdir, snapshots):
+# Figures as tables. A panel is (file name, [axes]); an axes is a dict:
+#   x: "t" (the paper's gdot t: reversal at 0) or "rev" (strain after reversal, log axis)
+#   lines, twin: [(source, column, norm, label, style)] on the left / a right-hand axis;
+#     source: a key of the sources, or "each" for one line per source of the order list
+#     ({name} in the label is then the source's label); norm: the column whose steady
+#     value scales the line, a (source, column) pair, or None for the raw values
+#   kind "pdf": the PDF(h) snapshots of source src instead of lines.
+STRESS = [("base", "s", "s", "sigma", "-"), ("base", "s_c", "s", "sigma^c", "-"),
+          ("base", "s_l", "s", "sigma^l", "-")]
+FIG1_PANELS = [
+    ("fig1a_stress.png", [
+        dict(x="t", ylabel="stress / steady total", lines=[("each", "s", "s", "sigma, {name}", "-")]
+             + STRESS[1:] + [("base", "P", "P", "P", "--"), ("base", "P_c", "P", "P^c", "--"),
+                             ("base", "P_l", "P", "P^l", "--")]),
+        dict(x="rev", ylabel="stress / steady total", lines=STRESS + [("base", "P_l", "P", "P^l", "--")])]),
+    ("fig1b_lubrication.png", [
+        dict(x="rev", ylabel="stress / steady total",
+             lines=[("base", c, "s", f"sigma^l {n}", "-") for c, n in
+                    (("s_ln", "normal"), ("s_lt", "tangential"), ("s_lo", "opening"), ("s_lc", "closing"))]),
+        dict(x="rev", ylabel="scaled by steady value",
+             lines=[("base", "h", "h", "<h>/<h> steady", "-"), ("base", "Vn", "Vn", "<V_n>/<V_n> steady", "-"),
+                    ("base", "Vt", "Vn", "<V_t>/<V_n> steady", "-")])]),
+    ("fig1c_microstructure.png", [
+        dict(x="t", ylabel="Z_c", lines=[("base", "Zc", None, "Z_c", "-")],
+             twin=[("base", "A_xy", None, "A_12", "-")], twin_ylabel="A_12"),
+        dict(x="rev", ylabel="coordination",
+             lines=[("base", "Zc", None, "Z_c", "-"), ("base", "Zhmin", None, "Z_hmin", "-")])]),
+    ("figA1_Z_Ac.png", [
+        dict(x="t", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
+             twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12"),
+        dict(x="rev", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
+             twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12")]),
+    ("figA2a_pdf_h.png", [dict(kind="pdf", src="base")]),
+]
+
+
+def fig3_panels(keys):
+    """Fig. 3 (a) and (b), one row per case, and the PDF(h) appendix of both."""
+    axes = []
+    for key in keys:
+        lines = [(key, c, "s", label, "-") for c, label in
+                 (("s", "sigma"), ("s_c", "sigma^c"), ("s_l", "sigma^l"), ("s_r", "sigma^r"))]
+        axes += [dict(x="t", ylabel="stress / steady total", title=key, lines=lines),
+                 dict(x="rev", ylabel="stress / steady total", lines=lines),
+                 dict(x="rev", ylabel="<h> / d", lines=[(key, "h", None, "<h>", "-")],
+                      twin=[(key, "Zhmin", None, "Z_hmin", "-")], twin_ylabel="Z_hmin")]
+    return [("fig3_stabilised.png", axes),
+            ("figA2b_pdf_h.png", [dict(kind="pdf", src=key, title=key) for key in keys])]
+
+
+def sweep_panels(figure, keys):
+    """Fig. 2(a), (b) or (c): the sweep's column of every case, against gdot t and strain."""
+    spec = SWEEPS[figure]
+    norm = "s" if spec["norm"] == "own" else ("base", "s")
+    lines = [("each", spec["column"], norm, "{name}", "-")]
+    scale = "own" if spec["norm"] == "own" else "the base case's"
+    ylabel = f"{dict(s='sigma', s_l='sigma^l')[spec['column']]} / {scale} steady sigma"
+    return [(f"fig{figure}_{spec['name']}.png",
+             [dict(x="t", ylabel=ylabel, title=spec["title"], lines=lines),
+              dict(x="rev", ylabel=ylabel, lines=lines)])]
+
+
+def line_data(sources, order, x, line):
+    """[(label, x values, y values)] that one line spec of a panel table draws."""
+    src, column, norm, label, _ = line
+    out = []
+    for key in (order if src == "each" else [src]):
+        table, settings = sources[key]["table"], sources[key]["settings"]
+        y = np.asarray(table[column], dtype=float)
+        if norm is not None:
+            nsrc, ncol = norm if isinstance(norm, tuple) else (key, norm)
+            y = y / analysis.steady_mean(sources[nsrc]["table"], ncol)
+        name = label.format(name=sources[key]["label"])
+        if x == "t":
+            out.append((name, analysis.paper_time(table, settings["pre_strain"],
+                                                  settings["rest_strain"]), y))
+        else:
+            rev = table["phase"] == analysis.PHASE_REVERSED
+            out.append((name, np.asarray(table["strain"])[rev], y[rev]))
+    return out
+
+
+def draw(panels, sources, order, outdir):
+    """Draw table-driven panels (see FIG1_PANELS); returns the PNG paths.
+
+    sources: {key: dict(table=mean, settings=..., label=..., pdf={moment: (centres, pdf)})},
+    order: the keys that "each" runs over."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rates = sorted(means)
-    base = means[rates[-1]]
-    t = analysis.paper_time(base, settings["pre_strain"], settings["rest_strain"])
-    s_bar, p_bar = analysis.steady_mean(base, "s"), analysis.steady_mean(base, "P")
-    rev = analysis.reversed_phase(base)
-    paths = []
+    def plot(ax, x, line):
+        style = line[4]
+        for label, xs, ys in line_data(sources, order, x, line):
+            if x == "t":
+                ax.plot(xs, ys, ls=style, lw=1, label=label)
+            else:
+                ax.semilogx(xs, ys, ls=style, lw=1, label=label)
 
-    def save(fig, name):
+    paths = []
+    for name, axes_specs in panels:
+        ncol = min(len(axes_specs), 3)
+        nrow = (len(axes_specs) + ncol - 1) // ncol
+        fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
+        for ax, spec in zip(axs.flat, axes_specs):
+            if spec.get("kind") == "pdf":
+                for moment, (centres, pdf) in sources[spec["src"]]["pdf"].items():
+                    ax.plot(centres, pdf, label=moment)
+                ax.set_xlabel("h / d")
+                ax.set_ylabel("PDF(h)")
+            else:
+                for line in spec["lines"]:
+                    plot(ax, spec["x"], line)
+                ax.set_xlabel("gdot t" if spec["x"] == "t" else "strain after reversal")
+                ax.set_ylabel(spec.get("ylabel", ""))
+                if spec["x"] == "t":
+                    ax.axvline(0, color="k", lw=0.5)
+                if spec.get("twin"):
+                    tw = ax.twinx()
+                    tw.set_prop_cycle(color=["tab:brown", "tab:pink", "tab:gray"])
+                    for line in spec["twin"]:
+                        plot(tw, spec["x"], line)
+                    tw.set_ylabel(spec.get("twin_ylabel", ""))
+                    tw.legend(loc="upper right", fontsize=7)
+            if spec.get("title"):
+                ax.set_title(spec["title"], fontsize=9)
+            ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
+        for ax in list(axs.flat)[len(axes_specs):]:
+            ax.set_visible(False)
         path = os.path.join(outdir, name)
         fig.tight_layout()
         fig.savefig(path, dpi=90)
         plt.close(fig)
         paths.append(path)
-
-    # Fig. 1(a): stresses scaled by their steady totals, linear and log strain
-    fig, (ax, axl) = plt.subplots(1, 2, figsize=(10, 4))
-    for rate in rates:
-        m = means[rate]
-        tr = analysis.paper_time(m, settings["pre_strain"], settings["rest_strain"])
-        ax.plot(tr, m["s"] / analysis.steady_mean(m, "s"), lw=1,
-                label=f"sigma, St {10 * rate:g}")
-    for col, label in (("s_c", "sigma^c"), ("s_l", "sigma^l")):
-        ax.plot(t, base[col] / s_bar, lw=1, label=label)
-    for col, label in (("P", "P"), ("P_c", "P^c"), ("P_l", "P^l")):
-        ax.plot(t, base[col] / p_bar, lw=1, ls="--", label=label)
-    ax.set_xlabel("gdot t")
-    ax.set_ylabel("stress / steady total")
-    ax.axvline(0, color="k", lw=0.5)
-    ax.legend(fontsize=7)
-    for col, label in (("s", "sigma"), ("s_c", "sigma^c"), ("s_l", "sigma^l")):
-        axl.semilogx(rev["strain"], rev[col] / s_bar, label=label)
-    axl.semilogx(rev["strain"], rev["P_l"] / p_bar, ls="--", label="P^l")
-    axl.set_xlabel("strain after reversal")
-    axl.legend(fontsize=7)
-    save(fig, "fig1a_stress.png")
-
-    # Fig. 1(b): lubrication stress split two ways; inset quantities
-    fig, (ax, axi) = plt.subplots(1, 2, figsize=(10, 4))
-    for col, label in (("s_ln", "normal"), ("s_lt", "tangential"), ("s_lo", "opening"),
-                       ("s_lc", "closing")):
-        ax.semilogx(rev["strain"], rev[col] / s_bar, label=f"sigma^l {label}")
-    ax.set_xlabel("strain after reversal")
-    ax.set_ylabel("stress / steady total")
-    ax.legend(fontsize=7)
-    vn_bar = analysis.steady_mean(base, "Vn")
-    axi.semilogx(rev["strain"], rev["h"] / analysis.steady_mean(base, "h"), label="<h>/<h> steady")
-    axi.semilogx(rev["strain"], rev["Vn"] / vn_bar, label="<V_n>/<V_n> steady")
-    axi.semilogx(rev["strain"], rev["Vt"] / vn_bar, label="<V_t>/<V_n> steady")
-    axi.set_xlabel("strain after reversal")
-    axi.legend(fontsize=7)
-    save(fig, "fig1b_lubrication.png")
-
-    # Fig. 1(c): Z_c, A_12; Z_c and Z_hmin on log strain
-    fig, (ax, axl) = plt.subplots(1, 2, figsize=(10, 4))
-    ax.plot(t, base["Zc"], label="Z_c")
-    ax2 = ax.twinx()
-    ax2.plot(t, base["A_xy"], color="C1", label="A_12")
-    ax.set_xlabel("gdot t")
-    ax.set_ylabel("Z_c")
-    ax2.set_ylabel("A_12")
-    ax.legend(loc="upper left", fontsize=7)
-    ax2.legend(loc="upper right", fontsize=7)
-    axl.semilogx(rev["strain"], rev["Zc"], label="Z_c")
-    axl.semilogx(rev["strain"], rev["Zhmin"], label="Z_hmin")
-    axl.set_xlabel("strain after reversal")
-    axl.legend(fontsize=7)
-    save(fig, "fig1c_microstructure.png")
-
-    # Appendix: Z and A_c; PDF(h)
-    fig, (ax, axp) = plt.subplots(1, 2, figsize=(10, 4))
-    ax.plot(t, base["Z"], label="Z (h < h_max)")
-    ax3 = ax.twinx()
-    ax3.plot(t, base["Ac_xy"], color="C1", label="A_c,12")
-    ax.set_xlabel("gdot t")
-    ax.legend(loc="upper left", fontsize=7)
-    ax3.legend(loc="upper right", fontsize=7)
-    for label, (centres, pdf) in snapshots.items():
-        axp.plot(centres, pdf, label=label)
-    axp.set_xlabel("h / d")
-    axp.set_ylabel("PDF(h)")
-    axp.legend(fontsize=7)
-    save(fig, "figA_Z_Ac_pdf.png")
     return paths
 
 
-def mean_pdf(rate_dir, label, seeds):
-    curves = [analysis.pdf_table(os.path.join(rate_dir, f"pdf_r{seed}_{label}.dat"))
+def mean_pdf(case_dir, label, seeds):
+    curves = [analysis.pdf_table(os.path.join(case_dir, f"pdf_r{seed}_{label}.dat"))
               for seed in seeds]
     return curves[0][0], np.mean([c[1] for c in curves], axis=0)
 
 
-def report(means, settings, scale, outdir, figure_paths, walls):
+def case_pdfs(case_dir, seeds):
+    return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")}
+
+
+def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
+    """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost."""
     rates = sorted(means)
     ms = {rate: measurements(means[rate], settings) for rate in rates}
     m = ms[rates[-1]]
@@ -269,6 +468,17 @@ def report(means, settings, scale, outdir, figure_paths, walls):
         row("rate independence: sigma/sigma_bar collapses", f"max difference {spread:.2f} "
             f"for strain >= 0.1 between St {10 * rates[0]:g} and {10 * rates[1]:g}", spread < 0.3)
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
+    if snapshots:
+        lines += [f"Snapshots (LAMMPS `dump image` of realisation 1 at St {10 * rates[-1]:g}: "
+                  "spheres at their diameters, coloured by their number of touching neighbours "
+                  "from `compute contact/atom`, blue 0, green 2, orange 4, red 6 or more). "
+                  "Debian's LAMMPS draws bonds only for molecular atom styles, so the contact "
+                  "network itself (lines between touching centres) is not drawn; the colours "
+                  "show it per particle.", ""]
+        for path, moment in snapshots:
+            lines += [f"![{moment}]({os.path.basename(path)})", f"*{moment}*", ""]
+    if cost:
+        lines += [cost_text(cost), ""]
     if scale == "quick":
         lines += [f"What the quick scale costs in accuracy against the paper's protocol: "
                   f"N = {settings['N']} instead of 5000 (noise, finite size), St up to "
@@ -283,14 +493,194 @@ def report(means, settings, scale, outdir, figure_paths, walls):
     return path
 
 
+# The sweep report's table: (header, value from a case's measurements)
+SWEEP_COLUMNS = [
+    ("sigma_bar", lambda m: f"{m['s_bar']:.3g}"),
+    ("sigma^c/sigma", lambda m: f"{m['contact_share']:.2f}"),
+    ("sigma^r/sigma^c", lambda m: f"{m['rep_ratio']:.3g}"),
+    ("sigma^l(1e-4)/steady", lambda m: f"{m['s_l_at_1e-4'] / m['s_l_steady']:.2f}"),
+    ("sigma^l peak/steady (strain)", lambda m: f"{m['s_l_peak'] / m['s_l_steady']:.2f} "
+                                               f"({m['s_l_peak_strain']:.2g})"),
+    ("Z_hmin min (strain)", lambda m: f"{m['Zhmin_min']:.2f} ({m['Zhmin_min_strain']:.2g})"),
+    ("<h> steady -> end of rest", lambda m: f"{m['h_steady']:.4f} -> {m['h_end_rest']:.4f}"),
+    ("sigma/sigma_bar at the end", lambda m: f"{m['s_end_share']:.2f}"),
+]
+
+
+def _monotonic(values, increasing):
+    d = np.diff(values)
+    return bool(np.all(d > 0) if increasing else np.all(d < 0))
+
+
+def sweep_shapes(figure, ms):
+    """[(shape, measured, shown)] of physics-notes section 7 for a sweep; ms: {label: measurements}.
+
+    Shapes whose cases are not in ms are left out."""
+    def have(*labels):
+        return all(label in ms for label in labels)
+
+    out = []
+    peak_ratio = {k: m["s_l_peak"] / m["s_l_steady"] for k, m in ms.items()}
+    peak_strain = {k: m["s_l_peak_strain"] for k, m in ms.items()}
+    if figure == "2a" and have("1e-2", "3e-3", "1e-3"):
+        ps = [peak_strain[k] for k in ("1e-2", "3e-3", "1e-3")]
+        out.append(("h_min 1e-2 -> 1e-3: the peak strain falls",
+                    " > ".join(f"{v:.2g}" for v in ps), ps[0] >= ps[1] >= ps[2] and ps[0] > ps[2]))
+        out.append(("h_min 1e-2 -> 1e-3: the peak grows",
+                    f"{peak_ratio['1e-2']:.2f} -> {peak_ratio['1e-3']:.2f} x steady",
+                    peak_ratio["1e-3"] > peak_ratio["1e-2"]))
+        if have("3e-4", "1e-4"):
+            fine = abs(np.log10(peak_strain["3e-4"] / peak_strain["1e-4"]))
+            coarse = abs(np.log10(peak_strain["3e-3"] / peak_strain["1e-3"]))
+            out.append(("h_min near 1e-4: the peak strain saturates",
+                        f"decades moved 3e-4 -> 1e-4: {fine:.2f}, 3e-3 -> 1e-3: {coarse:.2f}",
+                        fine < coarse))
+    if figure == "2b" and len(ms) > 1:
+        labels = sorted(ms, key=float)
+        small = [ms[k]["s_l_at_1e-3"] for k in labels]
+        big = [ms[k]["s_bar"] for k in labels]
+        spread = max(small) / min(small) if min(small) > 0 else float("inf")
+        out.append(("mu_p 0 -> 1: small-strain (sigma^l at 1e-3) insensitive",
+                    f"max/min {spread:.2f} over mu_p " + ", ".join(labels), spread < 1.5))
+        out.append(("mu_p 0 -> 1: large-strain (steady) stress grows strongly",
+                    " < ".join(f"{v:.3g}" for v in big),
+                    _monotonic(big, True) and big[-1] > 1.5 * big[0]))
+    if figure == "2c" and len(ms) > 1:
+        labels = sorted(ms, key=float)
+        sbar = [ms[k]["s_bar"] for k in labels]
+        out.append(("repulsion: steady stress falls as k grows",
+                    " > ".join(f"{v:.3g}" for v in sbar) + " (k " + ", ".join(labels) + ")",
+                    _monotonic(sbar, False)))
+        ratios = [ms[k]["rep_ratio"] for k in labels if float(k) > 0]
+        if len(ratios) > 1:
+            out.append(("repulsion: sigma^r/sigma^c spans about two decades",
+                        " ... ".join(f"{v:.3g}" for v in (ratios[0], ratios[-1])),
+                        ratios[-1] / max(ratios[0], 1e-300) >= 30))
+        out.append(("repulsion: the microfragile sigma^l peak is lost as k grows",
+                    f"peak/steady {peak_ratio[labels[0]]:.2f} (k {labels[0]}) -> "
+                    f"{peak_ratio[labels[-1]]:.2f} (k {labels[-1]})",
+                    peak_ratio[labels[-1]] < min(1.2, peak_ratio[labels[0]])))
+    if figure == "3" and have("full rest", "rest 0.01"):
+        full = ms["full rest"]
+        out.append(("large k, full rest: <h> grows during the rest",
+                    f"{full['h_steady']:.4f} -> {full['h_end_rest']:.4f}",
+                    full["h_end_rest"] > 1.05 * full["h_steady"]))
+        out.append(("large k, full rest: no sigma^l surge", f"peak/steady {peak_ratio['full rest']:.2f}",
+                    peak_ratio["full rest"] < 1.2))
+        out.append(("large k, rest 0.01: the sigma^l surge comes back (about +100 %)",
+                    f"peak/steady {peak_ratio['rest 0.01']:.2f}",
+                    peak_ratio["rest 0.01"] > 1.5 and peak_ratio["rest 0.01"] > peak_ratio["full rest"]))
+    return out
+
+
+def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, walls):
+    """DIR/report_fig<F>.md: a table of every case and the sweep's section-7 shapes."""
+    spec = SWEEPS[figure]
+    ms = {c["label"]: measurements(means[c["key"]], c["settings"]) for c in cases}
+    lines = [f"# Fig. {figure}: {spec['title']}, scale `{scale}`", "",
+             f"N = {settings['N']}, phi = {settings['phi']}, St = {10 * cases[0]['rate']:g}, "
+             f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
+             f"{settings['rest_strain']}/gdot unless the case says otherwise, "
+             f"{settings['realisations']} realisations per case. Wall time of the runs: "
+             f"{walls:.0f} s.", "",
+             "| case | parameter set | " + " | ".join(h for h, _ in SWEEP_COLUMNS) + " |",
+             "| --- | --- |" + " --- |" * len(SWEEP_COLUMNS)]
+    for c in cases:
+        m = ms[c["label"]]
+        lines.append(f"| {c['label']} | `{c['set']}` | " + " | ".join(f(m) for _, f in SWEEP_COLUMNS) + " |")
+    shapes = sweep_shapes(figure, ms)
+    if shapes:
+        lines += ["", "| shape (physics-notes section 7) | measured | shown? |", "| --- | --- | --- |"]
+        lines += [f"| {shape} | {measured} | {'yes' if shown else 'no'} |" for shape, measured, shown in shapes]
+    lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
+    path = os.path.join(outdir, f"report_fig{figure}.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    return path
+
+
+SNAPSHOT_MOMENTS = (("steady", "steady state (end of the pre-shear)"), ("rest", "end of the rest"),
+                    ("reversed", "just after reversal (strain 1e-2)"))
+COST_FILE = os.path.join(REPO, "results", "cost_paper.json")
+
+
+def run_figure1(settings, scale, out, jobs, extra):
+    """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path."""
+    rates = sorted(settings["rates"])
+    fastest = rates[-1]
+    cases = [dict(key=f"gdot_{r:g}", settings=settings, rate=r, extra=extra,
+                  dir=os.path.join(out, f"gdot_{r:g}"),
+                  image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
+             for r in rates]
+    t0 = time.time()
+    tables = run_cases(cases, settings["realisations"], jobs)
+    walls = time.time() - t0
+    means = average_cases(cases, tables, out)
+    seeds = range(1, settings["realisations"] + 1)
+    sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
+                              label=f"St {10 * c['rate']:g}") for c in cases}
+    sources["base"] = dict(sources[f"gdot_{fastest:g}"],
+                           pdf=case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
+    paths = draw(FIG1_PANELS, sources, [c["key"] for c in cases], out)
+    snapshots = [(os.path.join(out, f"snapshot_{m}.png"), label) for m, label in SNAPSHOT_MOMENTS
+                 if os.path.exists(os.path.join(out, f"snapshot_{m}.png"))]
+    cost = None
+    if os.path.exists(COST_FILE):
+        import json
+        with open(COST_FILE) as f:
+            cost = json.load(f)
+    by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
+    return report(by_rate, settings, scale, out, paths, walls, snapshots, cost)
+
+
+def run_sweep(figure, settings, scale, out, jobs, extra):
+    """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path."""
+    rate = max(settings["rates"])
+    fdir = os.path.join(out, f"fig{figure}")
+    cases = []
+    for key, set_name, label, changes in sweep_cases(figure, scale):
+        cases.append(dict(key=key, set=set_name, label=label, settings=dict(settings, **changes),
+                          rate=rate, extra=list(extra) + ["-var", "set", set_name],
+                          dir=os.path.join(fdir, key)))
+    os.makedirs(fdir, exist_ok=True)
+    t0 = time.time()
+    tables = run_cases(cases, settings["realisations"], jobs)
+    walls = time.time() - t0
+    means = average_cases(cases, tables, fdir)
+    seeds = range(1, settings["realisations"] + 1)
+    sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
+                              pdf=case_pdfs(c["dir"], seeds)) for c in cases}
+    keys = [c["key"] for c in cases]
+    panels = fig3_panels(keys) if figure == "3" else sweep_panels(figure, keys)
+    paths = draw(panels, sources, keys, out)
+    return sweep_report(figure, cases, means, settings, scale, out, paths, walls)
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        epilog="Figures: 1 = Fig. 1(a)-(c) and the appendix (Z, A_c, PDF(h)) at two rates; "
+               "2a/2b/2c = the h_min, mu_p and repulsion sweeps; 3 = large repulsion, full and "
+               "very short rest (and its PDF(h)). Sweeps and Fig. 3 run at the scale's fastest rate.")
     parser.add_argument("--scale", choices=sorted(SCALES), default="quick")
-    parser.add_argument("--realisations", type=int, default=None)
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--figure", choices=["1"] + sorted(SWEEPS) + ["all"], default=None,
+                        help="what to run (default 1)")
+    parser.add_argument("--sweep", choices=sorted(SWEEP_ALIASES), default=None,
+                        help="the same as --figure 2a (hmin), 2b (mu), 2c (repulsion), 3 (stabilised)")
+    parser.add_argument("--realisations", type=int, default=None,
+                        help="realisations per rate or case (default: the scale's)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="realisations run at once, one core each")
     parser.add_argument("--out", default=os.path.join(REPO, "results", "reversal"))
     parser.add_argument("--override", nargs=2, action="append", default=[],
-                        metavar=("VAR", "VALUE"), help="extra -var for the deck, e.g. set hmin_1e-2")
+                        metavar=("VAR", "VALUE"),
+                        help="a scale setting (N, phi, dt, pre_strain, ...) or an extra -var "
+                             "for the deck, e.g. set hmin_1e-2 (sweeps set 'set' themselves)")
+    parser.add_argument("--cost", action="store_true",
+                        help=f"only time in.cost at the scale's N and fastest rate on one core, "
+                             f"print the core-hour estimate of the scale's protocol and, for the "
+                             f"paper scale, keep it in {os.path.relpath(COST_FILE, REPO)} for the "
+                             f"report")
     args = parser.parse_args(argv)
     settings = dict(SCALES[args.scale])
     if args.realisations:
@@ -300,22 +690,28 @@ def main(argv=None):
             settings[key] = type(settings[key])(value)
     extra = [w for key, value in args.override if key not in settings for w in ("-var", key, value)]
     os.makedirs(args.out, exist_ok=True)
-    print(f"reversal: scale {args.scale}, {settings['realisations']} realisations x "
-          f"{len(settings['rates'])} rates, {args.jobs} at once, output in {args.out}", flush=True)
-    t0 = time.time()
-    tables = run_ensemble(settings, args.out, settings["realisations"], args.jobs, extra)
-    walls = time.time() - t0
-    means = {}
-    for rate, group in tables.items():
-        means[rate], _ = analysis.average_tables(group)
-        write_csv(os.path.join(args.out, f"mean_gdot_{rate:g}.csv"), means[rate])
-    rate_dir = os.path.join(args.out, f"gdot_{max(means):g}")
-    seeds = range(1, settings["realisations"] + 1)
-    snapshots = {label: mean_pdf(rate_dir, label, seeds) for label in ("steady", "rest", "reversed")}
-    paths = figures(means, settings, args.out, snapshots)
-    path = report(means, settings, args.scale, args.out, paths, walls)
-    print(f"reversal: report {path}")
-    print(open(path).read())
+    if args.cost:
+        import json
+        cost = measure_cost(settings, args.out)
+        print(cost_text(cost))
+        if args.scale == "paper":
+            os.makedirs(os.path.dirname(COST_FILE), exist_ok=True)
+            with open(COST_FILE, "w") as f:
+                json.dump(cost, f, indent=1)
+        return 0
+    figure = args.figure or (SWEEP_ALIASES[args.sweep] if args.sweep else "1")
+    figures_to_run = ["1"] + sorted(SWEEPS) if figure == "all" else [figure]
+    for fig in figures_to_run:
+        ncases = len(settings["rates"]) if fig == "1" else len(sweep_cases(fig, args.scale))
+        print(f"reversal: scale {args.scale}, figure {fig}, {settings['realisations']} realisations "
+              f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
+              f"{args.out}", flush=True)
+        if fig == "1":
+            path = run_figure1(settings, args.scale, args.out, args.jobs, extra)
+        else:
+            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra)
+        print(f"reversal: report {path}")
+        print(open(path).read())
     return 0
 
 

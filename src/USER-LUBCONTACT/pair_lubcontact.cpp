@@ -4,6 +4,7 @@
 
 #include "pair_lubcontact.h"
 
+#include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 
 #include "atom.h"
@@ -463,8 +464,7 @@ void PairLubContact::init_style()
                "add 'comm_modify vel yes'");
 
   // a standard half list out to (largest radii + h_max), with pair history
-  const int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->history = 1;
+  LubContactCompat::request_history_list(neighbor, this, instance_me);
 
   dt = update->dt;
 

@@ -20,6 +20,7 @@ PairStyle(lubcontact,PairLubContact);
 
 #include "pair.h"
 
+#include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 
 #include <string>
@@ -47,7 +48,7 @@ struct LubContactPairRecord {
 
 class LubContactObserver {
  public:
-  virtual ~LubContactObserver() = default;
+  virtual ~LubContactObserver() LUBCONTACT_LAMMPS_DTOR_NOEXCEPT {}
   virtual void begin_pass(bigint step) = 0;    // start of every force evaluation
   virtual void observe(const LubContactPairRecord &pair) = 0;
   virtual void pair_deleted() = 0;    // the observed pair style is going away

@@ -87,7 +87,9 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
         P_l=np.r_[0.1 * np.ones(n1), np.zeros(n2), -0.2 * bump],
         Zc=np.r_[1.5 * np.ones(n1), np.linspace(1.5, 0.05, n2), 1.5 * recovery],
         Zhmin=np.r_[2.0 * np.ones(n1 + n2), 2.0 - dip],
-        A_xy=np.r_[-0.02 * np.ones(n1 + n2), -0.02 + 0.04 * recovery])
+        A_xy=np.r_[-0.02 * np.ones(n1 + n2), -0.02 + 0.04 * recovery],
+        s_r=np.r_[0.3 * np.ones(n1), np.zeros(n2 + n3)],
+        h=np.r_[0.006 * np.ones(n1), np.linspace(0.006, 0.008, n2), 0.006 * np.ones(n3)])
     m = reversal.measurements(table, settings=None)
     assert m["contact_share"] == pytest.approx(0.6)
     assert m["s_l_peak_strain"] == pytest.approx(1e-3, rel=0.35)
@@ -97,12 +99,241 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     assert m["Zc_end_rest"] == pytest.approx(0.05)
     # A_12 = -0.02 + 0.04 (1 - exp(-g/0.5)) crosses zero at g = 0.5 ln 2
     assert m["A_xy_sign_change_strain"] == pytest.approx(0.5 * np.log(2), rel=0.05)
+    assert m["rep_ratio"] == pytest.approx(0.5)
+    assert m["h_steady"] == pytest.approx(0.006)
+    assert m["h_end_rest"] == pytest.approx(0.008)
+    assert m["s_end_share"] == pytest.approx(0.4 + 0.6 * (1 - np.exp(-6.0)) + 0.5 * bump[-1] - 0.2 * dip[-1])
 
 
 def test_first_crossing_interpolates():
     assert analysis.first_crossing([0.0, 1.0, 2.0], [-1.0, 1.0, -1.0]) == pytest.approx(0.5)
     assert analysis.first_crossing([0.0, 1.0], [1.0, 2.0], level=1.5) == pytest.approx(0.5)
     assert np.isnan(analysis.first_crossing([0.0, 1.0], [1.0, 2.0]))
+
+
+def test_ratio_guards_a_zero_denominator():
+    assert reversal.ratio(1.0, 4.0) == 0.25
+    assert reversal.ratio(2.0, 0.0) == float("inf")
+    assert np.isnan(reversal.ratio(0.0, 0.0))
+
+
+# ---- sweeps, figures and the cost estimate
+
+def test_sweep_cases_cover_the_papers_panels():
+    for figure in ("2a", "2b", "2c", "3"):
+        for scale in ("quick", "paper"):
+            cases = reversal.sweep_cases(figure, scale)
+            keys = [key for key, _, _, _ in cases]
+            assert len(set(keys)) == len(keys) > 1
+            assert all(name in PARAMETER_SETS for _, name, _, _ in cases)
+    hmin = reversal.sweep_cases("2a", "quick")
+    assert [label for _, _, label, _ in hmin] == ["1e-4", "3e-4", "1e-3", "3e-3", "1e-2"]
+    # Fig. 3: the same set twice, the second with a rest of strain 0.01
+    (k1, s1, _, c1), (k2, s2, _, c2) = reversal.sweep_cases("3", "quick")
+    assert s1 == s2 and c1 == {} and c2 == {"rest_strain": 0.01}
+    assert k2 == s2 + "_rest_strain0.01"
+
+
+def read_parameter_sets():
+    path = os.path.join(os.path.dirname(EXAMPLES), "potentials", "ness_sun.lubcontact")
+    sets = {}
+    with open(path) as f:
+        for line in f:
+            words = line.split("#")[0].split()
+            if words:
+                sets[words[0]] = [float(w) for w in words[1:]]
+    return sets
+
+
+PARAMETER_SETS = read_parameter_sets()
+
+
+def test_sweep_parameter_sets_change_only_their_own_parameter():
+    base = PARAMETER_SETS["base"]
+    column = {"2a": 1, "2b": 5, "2c": 6}          # h_min, mu_p, k_rep
+    for figure, k in column.items():
+        for _, name, label, _ in reversal.sweep_cases(figure, "quick") + \
+                reversal.sweep_cases(figure, "paper"):
+            values = PARAMETER_SETS[name]
+            assert values[k] == pytest.approx(float(label)), name
+            assert [v for i, v in enumerate(values) if i != k] == \
+                [v for i, v in enumerate(base) if i != k], name
+
+
+def test_repulsion_scales_with_the_rate_between_the_scales():
+    # the same sigma_r/sigma_c needs k_rep proportional to the shear rate
+    quick = [float(label) for _, _, label, _ in reversal.sweep_cases("2c", "quick")][1:]
+    paper = [float(label) for _, _, label, _ in reversal.sweep_cases("2c", "paper")][1:]
+    rate_ratio = max(reversal.SCALES["quick"]["rates"]) / max(reversal.SCALES["paper"]["rates"])
+    for q, p in zip(quick, paper):
+        assert 0.3 * rate_ratio <= q / p <= 3 * rate_ratio
+
+
+def small_settings():
+    return dict(reversal.SCALES["quick"], rates=(0.01, 0.005), dt=0.001, npoints=4,
+                pre_strain=0.3, rest_strain=0.05, post_strain=0.3, realisations=3)
+
+
+def test_protocol_steps_as_the_deck_rounds_them():
+    # gdot dt = 1e-5: pre 4 x 7500, rest 4 x 1250, log part to strain 0.1: 10000, then 4 x 5000
+    assert reversal.protocol_steps(small_settings(), 0.01) == 30000 + 5000 + 10000 + 20000
+    # half the rate, twice the steps
+    assert reversal.protocol_steps(small_settings(), 0.005) == 2 * 65000
+
+
+def test_core_hours_from_a_cost_per_step():
+    # (65000 + 130000) steps x 3 realisations x 0.012 s = 7020 s = 1.95 h
+    assert reversal.core_hours(small_settings(), 0.012) == pytest.approx(1.95)
+    assert reversal.core_hours(small_settings(), 0.012, realisations=1) == pytest.approx(0.65)
+
+
+def test_loop_time_reads_the_last_run():
+    log = ("Loop time of 26.5 on 1 procs for 20000 steps with 5000 atoms\n"
+           "...\nLoop time of 3.16273 on 2 procs for 500 steps with 4999 atoms\n")
+    assert reversal.loop_time(log) == (3.16273, 2, 500, 4999)
+    with pytest.raises(ValueError, match="Loop time"):
+        reversal.loop_time("no runs here")
+
+
+def test_cost_text_states_the_measurement():
+    cost = dict(N=5000, procs=1, steps=500, seconds=3.0, seconds_per_step=0.006, gdot=0.001,
+                steps_per_realisation={"0.001": 12000000}, realisations=20, core_hours=400.0,
+                date="2026-01-01 00:00")
+    text = reversal.cost_text(cost)
+    for words in ("500 steps", "N = 5000", "3.00 s", "6.00 ms per step", "1.2e+07", "400 core-hours"):
+        assert words in text
+
+
+def two_sources():
+    """Two synthetic cases: b has twice a's stress; each has steady s over its pre-shear."""
+    a = synthetic_table()
+    b = dict(a, s=2.0 * a["s"])
+    settings = dict(pre_strain=2.0, rest_strain=1.0)
+    return {"a": dict(table=a, settings=settings, label="case a"),
+            "b": dict(table=b, settings=settings, label="case b")}
+
+
+def test_line_data_expands_each_and_scales():
+    sources = two_sources()
+    lines = reversal.line_data(sources, ["a", "b"], "rev", ("each", "s", "s", "sigma {name}", "-"))
+    assert [label for label, _, _ in lines] == ["sigma case a", "sigma case b"]
+    # scaled by its own steady value (4.0 and 8.0): the same curve twice
+    np.testing.assert_allclose(lines[0][2], np.array([1.0, 4.0, 2.0, 0.5, 3.0]) / 4.0)
+    np.testing.assert_allclose(lines[1][2], lines[0][2])
+    np.testing.assert_allclose(lines[0][1], [1e-4, 1e-3, 1e-2, 1e-1, 1.0])
+    # scaled by another source's steady value, on the paper's time axis
+    (label, t, y), = reversal.line_data(sources, ["a", "b"], "t", ("b", "s", ("a", "s"), "x", "-"))
+    np.testing.assert_allclose(y, sources["b"]["table"]["s"] / 4.0)
+    np.testing.assert_allclose(t[:6], [-2.5, -2.0, -1.5, -1.0, -0.5, 0.0])
+    # unscaled
+    (_, _, y), = reversal.line_data(sources, [], "t", ("a", "s", None, "raw", "-"))
+    np.testing.assert_array_equal(y, sources["a"]["table"]["s"])
+
+
+def test_draw_writes_every_panel_of_a_table(tmp_path):
+    sources = two_sources()
+    centres = np.linspace(0.0, 0.05, 5)
+    sources["a"]["pdf"] = {"steady": (centres, np.ones(5)), "rest": (centres, 2 * np.ones(5))}
+    panels = [("p1.png", [dict(x="t", lines=[("each", "s", "s", "{name}", "-")]),
+                          dict(x="rev", lines=[("a", "s", None, "a", "-")],
+                               twin=[("b", "s", None, "b", "--")])]),
+              ("p2.png", [dict(kind="pdf", src="a")])]
+    paths = reversal.draw(panels, sources, ["a", "b"], str(tmp_path))
+    assert [os.path.basename(p) for p in paths] == ["p1.png", "p2.png"]
+    for p in paths:
+        assert open(p, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_every_figure_table_names_columns_the_deck_writes():
+    header = open(os.path.join(EXAMPLES, "reversal", "in.reversal")).read()
+    columns = header.split('print "# phase strain ')[1].split('"')[0].split() + ["phase", "strain"]
+    keys = [key for key, _, _, _ in reversal.sweep_cases("3", "quick")]
+    panels = reversal.FIG1_PANELS + reversal.fig3_panels(keys) + reversal.sweep_panels("2a", ["x"])
+    for _, axes in panels:
+        for spec in axes:
+            for src, column, norm, _, _ in spec.get("lines", []) + spec.get("twin", []):
+                assert column in columns
+                if norm is not None:
+                    assert (norm[1] if isinstance(norm, tuple) else norm) in columns
+
+
+def shape_measurements(**by_label):
+    """Measurements with only what sweep_shapes reads; values (peak strain, peak ratio,
+    steady sigma, sigma^l at 1e-3, rep ratio, h steady, h end of rest)."""
+    out = {}
+    for label, (ps, pr, sbar, sl3, rep, hs, hr) in by_label.items():
+        out[label] = dict(s_l_peak_strain=ps, s_l_peak=pr, s_l_steady=1.0, s_bar=sbar,
+                          **{"s_l_at_1e-3": sl3}, rep_ratio=rep, h_steady=hs, h_end_rest=hr)
+    return out
+
+
+def shown(shapes):
+    return [flag for _, _, flag in shapes]
+
+
+def test_sweep_shapes_hmin():
+    ms = shape_measurements(**{"1e-2": (1e-2, 1.2, 1, 1, 0, 1, 1), "3e-3": (4e-3, 1.4, 1, 1, 0, 1, 1),
+                               "1e-3": (1e-3, 1.6, 1, 1, 0, 1, 1), "3e-4": (6e-4, 1.7, 1, 1, 0, 1, 1),
+                               "1e-4": (5e-4, 1.8, 1, 1, 0, 1, 1)})
+    assert shown(reversal.sweep_shapes("2a", ms)) == [True, True, True]
+    ms["1e-3"]["s_l_peak_strain"] = 2e-2          # peak strain no longer falls
+    ms["1e-3"]["s_l_peak"] = 1.0                  # nor grows
+    ms["1e-4"]["s_l_peak_strain"] = 5e-5          # and moves on below 3e-4 (no saturation)
+    assert shown(reversal.sweep_shapes("2a", ms)) == [False, False, False]
+
+
+def test_sweep_shapes_mu():
+    ms = shape_measurements(**{"0": (0, 0, 1.0, 0.50, 0, 1, 1), "0.2": (0, 0, 1.5, 0.55, 0, 1, 1),
+                               "1": (0, 0, 3.0, 0.52, 0, 1, 1)})
+    assert shown(reversal.sweep_shapes("2b", ms)) == [True, True]
+    ms["1"]["s_l_at_1e-3"] = 2.0                  # small strains now depend on mu_p
+    ms["1"]["s_bar"] = 1.2                        # and steady stress hardly grows
+    assert shown(reversal.sweep_shapes("2b", ms)) == [False, False]
+
+
+def test_sweep_shapes_repulsion():
+    ms = shape_measurements(**{"0": (1e-3, 1.5, 1.0, 1, float("nan"), 1, 1),
+                               "1e-7": (1e-3, 1.3, 0.9, 1, 0.01, 1, 1),
+                               "1e-5": (1e-3, 1.0, 0.5, 1, 1.0, 1, 1)})
+    assert shown(reversal.sweep_shapes("2c", ms)) == [True, True, True]
+    ms["1e-5"].update(s_bar=1.1, rep_ratio=0.05, s_l_peak=1.6)
+    assert shown(reversal.sweep_shapes("2c", ms)) == [False, False, False]
+
+
+def test_sweep_shapes_fig3():
+    ms = shape_measurements(**{"full rest": (1e-3, 1.0, 1, 1, 1, 0.06, 0.08),
+                               "rest 0.01": (1e-3, 2.0, 1, 1, 1, 0.06, 0.06)})
+    assert shown(reversal.sweep_shapes("3", ms)) == [True, True, True]
+    ms["full rest"].update(h_end_rest=0.06, s_l_peak=2.5)
+    assert shown(reversal.sweep_shapes("3", ms)) == [False, False, False]
+    assert reversal.sweep_shapes("3", {}) == []
+
+
+def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
+    table = synthetic_table()
+    monkeypatch.setattr(reversal, "measurements", lambda mean, settings: dict(
+        s_bar=2.0, contact_share=0.6, rep_ratio=0.25, s_l_steady=1.0, **{"s_l_at_1e-4": 1.1},
+        s_l_peak=1.5, s_l_peak_strain=1e-3, Zhmin_min=1.2, Zhmin_min_strain=1e-2, h_steady=0.006,
+        h_end_rest=0.008, s_end_share=0.9, **{"s_l_at_1e-3": 1.4}))
+    cases = [dict(key="rep_1e-5", set="rep_1e-5", label="full rest", rate=0.02, settings={}),
+             dict(key="rep_1e-5_rest_strain0.01", set="rep_1e-5", label="rest 0.01", rate=0.02,
+                  settings={})]
+    path = reversal.sweep_report("3", cases, {c["key"]: table for c in cases},
+                                 reversal.SCALES["quick"], "quick", str(tmp_path), ["x/fig3.png"], 12.0)
+    text = open(path).read()
+    assert os.path.basename(path) == "report_fig3.md"
+    assert "| full rest | `rep_1e-5` | 2 | 0.60 | 0.25 | 1.10 | 1.50 (0.001) |" in text
+    assert text.count("| rest 0.01 |") == 1
+    assert "large k, rest 0.01: the sigma^l surge comes back" in text
+    assert "`fig3.png`" in text
+
+
+def test_cli_help_names_every_figure(capsys):
+    with pytest.raises(SystemExit):
+        reversal.main(["--help"])
+    out = capsys.readouterr().out
+    for word in ("--figure", "2a", "2b", "2c", "--sweep", "hmin", "repulsion", "--cost"):
+        assert word in out
 
 
 def launcher():

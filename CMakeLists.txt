@@ -28,7 +28,8 @@ file(GLOB LUBCONTACT_SOURCES CONFIGURE_DEPENDS ${LUBCONTACT_SRC_DIR}/*.cpp)
 add_library(lubcontact SHARED ${LUBCONTACT_SOURCES})
 target_include_directories(lubcontact PUBLIC ${LUBCONTACT_SRC_DIR})
 target_include_directories(lubcontact SYSTEM PUBLIC ${LAMMPS_SOURCE_DIR})
-target_compile_definitions(lubcontact PUBLIC ${LAMMPS_SIZE_DEFINE})
+target_compile_definitions(lubcontact PUBLIC ${LAMMPS_SIZE_DEFINE}
+                           LUBCONTACT_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})
 target_link_libraries(lubcontact PUBLIC ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(lubcontact PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(lubcontact PRIVATE Eigen3::Eigen)
@@ -38,7 +39,8 @@ target_link_libraries(lmp_lubcontact PRIVATE lubcontact)
 
 # The Python module finds the library through this file next to it.
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/lubcontact-paths.txt
-     CONTENT "library=$<TARGET_FILE:lubcontact>\nlauncher=$<TARGET_FILE:lmp_lubcontact>\n")
+     CONTENT "library=$<TARGET_FILE:lubcontact>\nlauncher=$<TARGET_FILE:lmp_lubcontact>\n\
+lammps_version=${LAMMPS_VERSION_NUMBER}\nlmp=${LAMMPS_EXECUTABLE}\n")
 
 install(TARGETS lubcontact lmp_lubcontact)
 

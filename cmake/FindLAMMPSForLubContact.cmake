@@ -6,7 +6,9 @@
 #   LAMMPS_SOURCE_DIR  LAMMPS's src/ folder (all internal headers)
 #   LAMMPS_LIBRARY     the liblammps shared library to link and load into
 #   LAMMPS_SIZES       smallbig (LAMMPS default), bigbig or smallsmall
-# Outputs: LAMMPS_SIZE_DEFINE, LAMMPS_VERSION_STRING, LAMMPS_VERSION_NUMBER;
+# Outputs: LAMMPS_SIZE_DEFINE, LAMMPS_VERSION_STRING, LAMMPS_VERSION_NUMBER,
+#          LAMMPS_EXECUTABLE (may be NOTFOUND), LAMMPS_PYTHON_DIR (may be empty);
+#          raises CMAKE_CXX_STANDARD to 17 for headers that want it;
 #          fails unless Eigen 3 is found.
 
 if(DEFINED ENV{XDG_CACHE_HOME})
@@ -45,6 +47,13 @@ set(LAMMPS_SIZE_DEFINE "LAMMPS_${_sizes}")
 file(STRINGS "${LAMMPS_SOURCE_DIR}/version.h" _version_line REGEX "define LAMMPS_VERSION ")
 string(REGEX REPLACE ".*\"(.*)\".*" "\\1" LAMMPS_VERSION_STRING "${_version_line}")
 
+# Newer LAMMPS headers (e.g. 4Feb2025) stop with #error below C++17.
+file(STRINGS "${LAMMPS_SOURCE_DIR}/lmptype.h" _wants_cxx17 REGEX "requiring C\\+\\+17")
+if(_wants_cxx17 AND CMAKE_CXX_STANDARD LESS 17)
+  message(STATUS "LAMMPS ${LAMMPS_VERSION_STRING} headers want C++17: CMAKE_CXX_STANDARD set to 17")
+  set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard (the LAMMPS headers want C++17)" FORCE)
+endif()
+
 find_package(MPI REQUIRED COMPONENTS CXX)
 
 # Compile a probe against the headers and run it against the library: the
@@ -56,7 +65,7 @@ try_run(_probe_run _probe_compile "${_probe_dir}"
         CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${LAMMPS_SOURCE_DIR}"
         COMPILE_DEFINITIONS -D${LAMMPS_SIZE_DEFINE}
         LINK_LIBRARIES ${LAMMPS_LIBRARY} MPI::MPI_CXX
-        CXX_STANDARD 11
+        CXX_STANDARD ${CMAKE_CXX_STANDARD}
         COMPILE_OUTPUT_VARIABLE _probe_compile_out
         RUN_OUTPUT_VARIABLE _probe_out)
 if(NOT _probe_compile)
@@ -72,6 +81,23 @@ string(REGEX MATCH "version=([0-9]+)" _m "${_probe_out}")
 set(LAMMPS_VERSION_NUMBER "${CMAKE_MATCH_1}")
 message(STATUS "LAMMPS ${LAMMPS_VERSION_STRING} (${LAMMPS_VERSION_NUMBER}), ${LAMMPS_SIZES}, MPI: "
                "headers ${LAMMPS_SOURCE_DIR}, library ${LAMMPS_LIBRARY}")
+
+# The lmp executable and Python module of that LAMMPS, for the tests (plugin
+# load, Python); optional. By default: bin/lmp and python/ beside the library's lib/.
+get_filename_component(_lammps_prefix "${LAMMPS_LIBRARY}" DIRECTORY)
+get_filename_component(_lammps_prefix "${_lammps_prefix}" DIRECTORY)
+find_program(LAMMPS_EXECUTABLE NAMES lmp lmp_mpi HINTS "${_lammps_prefix}/bin" NO_DEFAULT_PATH
+             DOC "lmp of the LAMMPS in LAMMPS_LIBRARY (tests: plugin load)")
+if(NOT LAMMPS_EXECUTABLE)
+  find_program(LAMMPS_EXECUTABLE NAMES lmp lmp_mpi DOC "lmp of the LAMMPS in LAMMPS_LIBRARY")
+endif()
+if(EXISTS "${_lammps_prefix}/python/lammps/core.py")
+  set(_python_default "${_lammps_prefix}/python")
+else()
+  set(_python_default "")
+endif()
+set(LAMMPS_PYTHON_DIR "${_python_default}" CACHE PATH
+    "folder holding the 'lammps' Python module of LAMMPS_LIBRARY (empty: the system's)")
 
 find_package(Eigen3 3.3 NO_MODULE)
 if(NOT Eigen3_FOUND)

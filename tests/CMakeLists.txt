@@ -10,7 +10,13 @@ gtest_discover_tests(lubcontact_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT
 
 # Debian's python3 with python3-lammps, numpy and pytest (not the first python3 on PATH).
 set(LUBCONTACT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-lammps, numpy, pytest")
-set(_pyenv "LUBCONTACT_BUILD_DIR=${CMAKE_BINARY_DIR}" "PYTHONPATH=${CMAKE_SOURCE_DIR}/python"
+# The 'lammps' module of the LAMMPS built against (LAMMPS_PYTHON_DIR) comes
+# first when set; otherwise Debian's python3-lammps is used.
+set(_pythonpath "${CMAKE_SOURCE_DIR}/python")
+if(LAMMPS_PYTHON_DIR)
+  set(_pythonpath "${CMAKE_SOURCE_DIR}/python:${LAMMPS_PYTHON_DIR}")
+endif()
+set(_pyenv "LUBCONTACT_BUILD_DIR=${CMAKE_BINARY_DIR}" "PYTHONPATH=${_pythonpath}"
            "OMPI_MCA_rmaps_base_oversubscribe=1" "OMPI_ALLOW_RUN_AS_ROOT=1"
            "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 add_test(NAME pytest.serial

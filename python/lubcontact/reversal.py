@@ -2,7 +2,7 @@
 
     /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
                                             [--realisations R] [--jobs J] [--out DIR]
-                                            [--override VAR VALUE] [--cost]
+                                            [--override VAR VALUE] [--no-run] [--cost]
 
 Each realisation is examples/reversal/in.reversal run by lmp_lubcontact with
 its own seed (its own packing); J of them run at once, one MPI rank each.
@@ -19,8 +19,13 @@ parameter set of potentials/ness_sun.lubcontact (table SWEEPS). Results:
 DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
 (Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md.
 
+--no-run: no simulations; average, draw and report what an earlier run left
+in DIR (for example after changing the figures, or to add the cost estimate).
+
 --cost: times examples/reversal/in.cost at the scale's N and fastest rate on
-one core and prints the core-hour estimate of the scale's Fig. 1 protocol.
+one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
+with --scale paper it keeps it in results/cost_paper.json, and every later
+Fig. 1 report quotes it.
 """
 
 import argparse
@@ -116,13 +121,18 @@ def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
     return seed, out, time.time() - start
 
 
-def run_cases(cases, realisations, jobs):
+def run_cases(cases, realisations, jobs, reuse=False):
     """Every realisation of every case, J at a time; returns {key: [tables]}.
 
     A case is a dict: key, settings, rate, dir (its output folder), extra (-var
-    words for the deck) and optionally image_prefix (snapshots of seed 1)."""
+    words for the deck) and optionally image_prefix (snapshots of seed 1).
+    reuse: run nothing, read the r<seed>.dat an earlier run left in each dir."""
     tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
     results = {case["key"]: [] for case in cases}
+    if reuse:
+        for case, seed in tasks:
+            results[case["key"]].append(analysis.read_table(os.path.join(case["dir"], f"r{seed}.dat")))
+        return results
     done = 0
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -411,6 +421,13 @@ def case_pdfs(case_dir, seeds):
     return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")}
 
 
+def wall_text(walls):
+    if walls is None:
+        return ("Wall time of the runs: not measured here (redrawn with --no-run from the "
+                "output of an earlier run).")
+    return f"Wall time of the runs: {walls:.0f} s."
+
+
 def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
     """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost."""
     rates = sorted(means)
@@ -422,8 +439,7 @@ def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), co
              + ", ".join(f"{10 * r:g}" for r in rates)
              + f", dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot, {settings['realisations']} realisations per rate; "
-             f"parameters: potentials/ness_sun.lubcontact `base`. Wall time of the runs: "
-             f"{walls:.0f} s.", "",
+             f"parameters: potentials/ness_sun.lubcontact `base`. " + wall_text(walls), "",
              "Numbers below are for St = " + f"{10 * rates[-1]:g}" + " (ensemble mean).", "",
              "| shape (physics-notes section 7) | measured | shown? |", "| --- | --- | --- |"]
 
@@ -581,8 +597,7 @@ def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, wa
              f"N = {settings['N']}, phi = {settings['phi']}, St = {10 * cases[0]['rate']:g}, "
              f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot unless the case says otherwise, "
-             f"{settings['realisations']} realisations per case. Wall time of the runs: "
-             f"{walls:.0f} s.", "",
+             f"{settings['realisations']} realisations per case. " + wall_text(walls), "",
              "| case | parameter set | " + " | ".join(h for h, _ in SWEEP_COLUMNS) + " |",
              "| --- | --- |" + " --- |" * len(SWEEP_COLUMNS)]
     for c in cases:
@@ -604,7 +619,7 @@ SNAPSHOT_MOMENTS = (("steady", "steady state (end of the pre-shear)"), ("rest", 
 COST_FILE = os.path.join(REPO, "results", "cost_paper.json")
 
 
-def run_figure1(settings, scale, out, jobs, extra):
+def run_figure1(settings, scale, out, jobs, extra, reuse=False):
     """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path."""
     rates = sorted(settings["rates"])
     fastest = rates[-1]
@@ -613,8 +628,8 @@ def run_figure1(settings, scale, out, jobs, extra):
                   image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
              for r in rates]
     t0 = time.time()
-    tables = run_cases(cases, settings["realisations"], jobs)
-    walls = time.time() - t0
+    tables = run_cases(cases, settings["realisations"], jobs, reuse)
+    walls = None if reuse else time.time() - t0
     means = average_cases(cases, tables, out)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
@@ -633,7 +648,7 @@ def run_figure1(settings, scale, out, jobs, extra):
     return report(by_rate, settings, scale, out, paths, walls, snapshots, cost)
 
 
-def run_sweep(figure, settings, scale, out, jobs, extra):
+def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False):
     """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path."""
     rate = max(settings["rates"])
     fdir = os.path.join(out, f"fig{figure}")
@@ -644,8 +659,8 @@ def run_sweep(figure, settings, scale, out, jobs, extra):
                           dir=os.path.join(fdir, key)))
     os.makedirs(fdir, exist_ok=True)
     t0 = time.time()
-    tables = run_cases(cases, settings["realisations"], jobs)
-    walls = time.time() - t0
+    tables = run_cases(cases, settings["realisations"], jobs, reuse)
+    walls = None if reuse else time.time() - t0
     means = average_cases(cases, tables, fdir)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
@@ -676,6 +691,9 @@ def main(argv=None):
                         metavar=("VAR", "VALUE"),
                         help="a scale setting (N, phi, dt, pre_strain, ...) or an extra -var "
                              "for the deck, e.g. set hmin_1e-2 (sweeps set 'set' themselves)")
+    parser.add_argument("--no-run", action="store_true",
+                        help="run nothing: average, draw and report the output an earlier run "
+                             "with the same settings left in DIR")
     parser.add_argument("--cost", action="store_true",
                         help=f"only time in.cost at the scale's N and fastest rate on one core, "
                              f"print the core-hour estimate of the scale's protocol and, for the "
@@ -707,9 +725,9 @@ def main(argv=None):
               f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
               f"{args.out}", flush=True)
         if fig == "1":
-            path = run_figure1(settings, args.scale, args.out, args.jobs, extra)
+            path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run)
         else:
-            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra)
+            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run)
         print(f"reversal: report {path}")
         print(open(path).read())
     return 0

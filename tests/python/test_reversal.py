@@ -363,3 +363,18 @@ def test_tiny_protocol_run_goes_through_every_phase(tmp_path):
         centres, pdf = analysis.pdf_table(str(tmp_path / f"pdf_{label}.dat"))
         assert len(centres) == 52
         assert np.sum(pdf) * (centres[1] - centres[0]) == pytest.approx(1.0, rel=1e-6)
+
+
+def test_run_cases_reuse_reads_earlier_output(tmp_path):
+    cases = []
+    for key, value in (("a", 1.0), ("b", 2.0)):
+        d = tmp_path / key
+        d.mkdir()
+        for seed in (1, 2):
+            (d / f"r{seed}.dat").write_text(f"# phase strain s\n1 0.5 {value * seed}\n")
+        cases.append(dict(key=key, dir=str(d), settings={}, rate=0.01))
+    tables = reversal.run_cases(cases, realisations=2, jobs=1, reuse=True)
+    assert sorted(tables) == ["a", "b"]
+    assert [t["s"][0] for t in tables["b"]] == [2.0, 4.0]
+    assert reversal.wall_text(None).startswith("Wall time of the runs: not measured")
+    assert reversal.wall_text(12.4) == "Wall time of the runs: 12 s."

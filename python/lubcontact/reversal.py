@@ -260,6 +260,10 @@ def measurements(mean, settings):
     m["s_l_at_1e-4"] = analysis.value_at(strain, rev["s_l"], 1e-4)
     # from 2e-4: the paper's surge follows the resumption of the steady value at <= 1e-4
     m["s_l_peak_strain"], m["s_l_peak"] = analysis.peak(strain, rev["s_l"], lo=2e-4, hi=0.1)
+    # a surge is a maximum above every point before the window, not the tail of a decay into it
+    before = strain < 2e-4
+    m["s_l_before_max"] = float(np.max(rev["s_l"][before])) if before.any() else float("nan")
+    m["s_l_surge"] = bool(not before.any() or m["s_l_peak"] > m["s_l_before_max"])
     m["Zhmin_min_strain"], m["Zhmin_min"] = analysis.minimum(strain, rev["Zhmin"], hi=0.5)
     m["P_l_min_strain"], m["P_l_min"] = analysis.minimum(strain, rev["P_l"], lo=1e-5, hi=0.1)
     m["s_min_strain"], m["s_min"] = analysis.minimum(strain, rev["s"], lo=1e-3)
@@ -459,9 +463,12 @@ def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), co
         abs(m["A_xy_end_rest"] - m["A_xy_steady"]) < 0.3 * abs(m["A_xy_steady"]) + 0.005)
     row("reversal: sigma^l at strain 1e-4 ~ steady", f"{m['s_l_at_1e-4'] / m['s_l_steady']:.2f} x steady",
         0.5 <= m["s_l_at_1e-4"] / m["s_l_steady"] <= 2.0)
-    row("reversal: sigma^l peak ~1.5 x steady near 1e-3 (searched from 2e-4)",
-        f"{peak_ratio:.2f} x steady at strain {m['s_l_peak_strain']:.2g}",
-        peak_ratio > 1.2 and 2e-4 < m["s_l_peak_strain"] <= 3e-2)
+    row("reversal: sigma^l surges to a peak ~1.5 x steady near 1e-3 (maximum from 2e-4 to 0.1, "
+        "above everything before 2e-4)",
+        f"{peak_ratio:.2f} x steady at strain {m['s_l_peak_strain']:.2g}"
+        + ("" if m["s_l_surge"] else f" (below the {m['s_l_before_max'] / m['s_l_steady']:.2f} x steady before 2e-4: "
+                                     f"a decay, no surge)"),
+        peak_ratio > 1.2 and 2e-4 < m["s_l_peak_strain"] <= 3e-2 and m["s_l_surge"])
     row("reversal: Z_hmin minimum near 1e-2", f"{m['Zhmin_min']:.2f} at strain {m['Zhmin_min_strain']:.2g}",
         3e-3 <= m["Zhmin_min_strain"] <= 0.3)
     row("reversal: P^l tensile in that window", f"min P^l/P = {m['P_l_min'] / m['P_bar']:.2f} "

@@ -100,6 +100,10 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     # A_12 = -0.02 + 0.04 (1 - exp(-g/0.5)) crosses zero at g = 0.5 ln 2
     assert m["A_xy_sign_change_strain"] == pytest.approx(0.5 * np.log(2), rel=0.05)
     assert m["rep_ratio"] == pytest.approx(0.5)
+    assert m["s_l_surge"]
+    # a sigma^l that only decays from a transient before 2e-4 has no surge
+    table["s_l"] = np.r_[0.4 * np.ones(n1), np.zeros(n2), 0.4 + 3.0 * np.exp(-post / 1e-4)]
+    assert not reversal.measurements(table, settings=None)["s_l_surge"]
     assert m["h_steady"] == pytest.approx(0.006)
     assert m["h_end_rest"] == pytest.approx(0.008)
     assert m["s_end_share"] == pytest.approx(0.4 + 0.6 * (1 - np.exp(-6.0)) + 0.5 * bump[-1] - 0.2 * dip[-1])

@@ -51,7 +51,8 @@ class RunFailed(RuntimeError):
 
 
 def run_deck(deck, ranks=1, cwd=None, variables=None, timeout=None):
-    """Run the deck text with lmp_lubcontact on `ranks` ranks; returns the screen output.
+    """Run the deck text with lmp_lubcontact on `ranks` ranks; returns the screen output
+    (on one rank followed by the process's peak resident memory, see max_rss_kbytes).
     Raises RunFailed (with the output) when LAMMPS stops with an error."""
     cwd = cwd or HERE
     path = os.path.join(cwd, f".deck-{os.getpid()}-{time.monotonic_ns()}.lmp")
@@ -62,6 +63,8 @@ def run_deck(deck, ranks=1, cwd=None, variables=None, timeout=None):
         args += ["-var", key, str(value)]
     if ranks > 1:
         args = ["mpirun", "-np", str(ranks)] + args
+    elif os.path.exists("/usr/bin/time"):
+        args = ["/usr/bin/time", "-f", "LUBCONTACT_MAXRSS_KB %M"] + args
     try:
         proc = subprocess.run(args, cwd=cwd, env=ENV, capture_output=True, text=True,
                               timeout=timeout)
@@ -77,6 +80,12 @@ def run_deck(deck, ranks=1, cwd=None, variables=None, timeout=None):
 def loop_times(output):
     """Loop time (seconds) of every run in a LAMMPS output, in order."""
     return [float(m) for m in re.findall(r"^Loop time of (\S+) on", output, re.M)]
+
+
+def max_rss_kbytes(output):
+    """Peak resident memory of a one-rank run (GNU time's %M), in kB; nan if not measured."""
+    m = re.search(r"^LUBCONTACT_MAXRSS_KB (\d+)", output, re.M)
+    return float(m.group(1)) if m else float("nan")
 
 
 def memory_mbytes(output):
@@ -147,9 +156,10 @@ def timing_deck(model, data, steps, dt=0.001, warmup=100):
 
 
 def time_per_step(model, data, steps, ranks=1):
-    """Seconds per step of `steps` steady-shear steps, and the memory per rank (Mbytes)."""
+    """Seconds per step of `steps` steady-shear steps, LAMMPS's memory report per rank
+    (Mbytes) and, on one rank, the peak resident memory (kB)."""
     out = run_deck(timing_deck(model, data, steps), ranks=ranks)
-    return loop_times(out)[-1] / steps, memory_mbytes(out)
+    return loop_times(out)[-1] / steps, memory_mbytes(out), max_rss_kbytes(out)
 
 
 def median(values):

@@ -45,7 +45,7 @@ def main(argv=None):
                     memory = {}
                     for _ in range(args.repeats):
                         for model in MODELS:    # interleaved
-                            t, mem = lcbench.time_per_step(model, data, args.steps, ranks)
+                            t, mem, _ = lcbench.time_per_step(model, data, args.steps, ranks)
                             times[model].append(t)
                             memory[model] = mem
                     med = {m: lcbench.median(t) for m, t in times.items()}

@@ -6,8 +6,10 @@ and 1 against 2 ranks (parallel efficiency).
 
 Each N gets a developed sheared state (phi 0.54, as in pair_cost.py); the
 full model is then timed over the same steps on each rank count, interleaved.
-Parallel efficiency = t(1 rank) / (2 t(2 ranks)). Memory per particle is
-LAMMPS's own per-rank memory report times the ranks, over N.
+Parallel efficiency = t(1 rank) / (2 t(2 ranks)). Memory: LAMMPS's own
+per-rank report times the ranks, and on one rank the process's peak resident
+memory (GNU time); per particle as the slope between successive N, since both
+have fixed parts.
 Writes bench/results/scaling.csv and scaling.png.
 """
 
@@ -38,7 +40,9 @@ def plot(rows, path):
     ax2.plot([r["N"] for r in one], [r["kbytes_per_particle"] for r in one], "s-",
              label="LAMMPS report / N")
     ax2.plot([r["N"] for r in one], [r["marginal_kbytes_per_particle"] for r in one], "^--",
-             label="one more particle")
+             label="one more particle (report)")
+    ax2.plot([r["N"] for r in one], [r["marginal_rss_kbytes_per_particle"] for r in one], "v-.",
+             label="one more particle (peak RSS)")
     ax2.legend()
     ax2.set_xscale("log")
     ax2.set_ylim(bottom=0)
@@ -63,12 +67,13 @@ def main(argv=None):
             data = os.path.join(tmp, "state.data")
             lcbench.develop_state(N, args.phi, data)
             times = {r: [] for r in args.ranks}
-            memory = {}
+            memory, rss = {}, {}
             for _ in range(args.repeats):
                 for ranks in args.ranks:
-                    t, mem = lcbench.time_per_step("lubcontact", data, args.steps, ranks)
+                    t, mem, peak = lcbench.time_per_step("lubcontact", data, args.steps, ranks)
                     times[ranks].append(t)
                     memory[ranks] = mem
+                    rss[ranks] = peak
         for ranks in args.ranks:
             t = lcbench.median(times[ranks])
             row = dict(N=N, ranks=ranks, us_per_step=1e6 * t,
@@ -77,15 +82,20 @@ def main(argv=None):
                        / (t * ranks),
                        kbytes_per_particle=1024.0 * memory[ranks] * ranks / N)
             row["mbytes_total"] = memory[ranks] * ranks
+            row["peak_rss_mbytes"] = rss[ranks] / 1024.0    # one rank only
             rows.append(row)
             print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                             for k, v in row.items()), flush=True)
-    # memory of one more particle: the slope between successive N (the report has fixed parts)
+    # memory of one more particle: the slope between successive N (both measures have
+    # fixed parts: LAMMPS allocates in pages, the process holds the libraries)
     for ranks in args.ranks:
         sel = sorted((r for r in rows if r["ranks"] == ranks), key=lambda r: r["N"])
         for prev, row in zip([None] + sel[:-1], sel):
-            row["marginal_kbytes_per_particle"] = float("nan") if prev is None else \
-                1024.0 * (row["mbytes_total"] - prev["mbytes_total"]) / (row["N"] - prev["N"])
+            dn = (row["N"] - prev["N"]) if prev else 0
+            row["marginal_kbytes_per_particle"] = \
+                1024.0 * (row["mbytes_total"] - prev["mbytes_total"]) / dn if dn else float("nan")
+            row["marginal_rss_kbytes_per_particle"] = \
+                1024.0 * (row["peak_rss_mbytes"] - prev["peak_rss_mbytes"]) / dn if dn else float("nan")
     lcbench.write_csv(os.path.join(lcbench.RESULTS, "scaling.csv"), rows,
                       comment=f"bench/scaling.py {' '.join(argv or sys.argv[1:])}\n"
                               f"{lcbench.machine()}\nmedians of {args.repeats} interleaved repeats "

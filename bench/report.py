@@ -1,0 +1,156 @@
+"""Write the measured tables of docs/performance.md from bench/results/*.csv.
+
+    /usr/bin/python3 bench/report.py
+
+docs/performance.md keeps its prose; everything between a line
+`<!-- bench:NAME -->` and the next `<!-- /bench -->` is replaced by the table
+NAME made from the results (cost, scaling, stability, accuracy, pareto), and
+the charts are copied to docs/images/. So every number in the page comes from
+a bench/run.
+"""
+
+import csv
+import math
+import os
+import re
+import shutil
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+RESULTS = os.path.join(HERE, "results")
+PAGE = os.path.join(REPO, "docs", "performance.md")
+IMAGES = os.path.join(REPO, "docs", "images")
+
+
+def read(name):
+    """Rows of a results CSV and its '# ' header lines."""
+    path = os.path.join(RESULTS, f"{name}.csv")
+    if not os.path.exists(path):
+        return [], []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    comments = [l[2:] for l in lines if l.startswith("# ")]
+    rows = list(csv.DictReader(l for l in lines if not l.startswith("#")))
+    return rows, comments
+
+
+def fmt(value, digits=3):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    if math.isnan(x):
+        return "–"
+    if abs(x) >= 100:
+        return f"{x:.0f}"
+    if x != 0 and abs(x) < 1e-3:
+        return f"{x:.{digits - 1}e}"
+    return f"{x:.{digits}g}"
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(row) + " |" for row in rows]
+    return out
+
+
+def provenance(comments):
+    return [f"<sub>{'; '.join(comments)}</sub>"] if comments else []
+
+
+def cost():
+    rows, comments = read("pair_cost")
+    return table(["N", "phi", "ranks", "lubcontact µs/step", "squeeze-only µs/step",
+                  "gran/hooke/history µs/step", "lubricate/poly+gran µs/step",
+                  "lubcontact / gran", "lubricate/poly+gran / lubcontact"],
+                 [[r["N"], r["phi"], r["ranks"], fmt(r["lubcontact_us_per_step"]),
+                   fmt(r["lubcontact-squeeze_us_per_step"]), fmt(r["gran_us_per_step"]),
+                   fmt(r["lubpoly+gran_us_per_step"]), fmt(r["lubcontact_over_gran"]),
+                   fmt(r["lubpoly_gran_over_lubcontact"])] for r in rows]) + [""] + \
+        provenance(comments)
+
+
+def scaling():
+    rows, comments = read("scaling")
+    return table(["N", "ranks", "µs/step", "CPU ns per particle-step", "parallel efficiency",
+                  "LAMMPS memory report, MB", "kB per added particle (report)",
+                  "peak RSS, MB", "kB per added particle (RSS)"],
+                 [[r["N"], r["ranks"], fmt(r["us_per_step"]), fmt(r["ns_per_particle_step"]),
+                   fmt(r["parallel_efficiency"]), fmt(r["mbytes_total"]),
+                   fmt(r["marginal_kbytes_per_particle"]), fmt(r.get("peak_rss_mbytes")),
+                   fmt(r.get("marginal_rss_kbytes_per_particle"))] for r in rows]) + [""] + \
+        provenance(comments)
+
+
+def how_it_ended(row):
+    m = re.search(r"pair lubcontact: (.+?) between atoms .* at step (\d+)", row["message"])
+    if row["failure"] == "caught" and m:
+        return f"caught by the pair style: {m.group(1)} at step {m.group(2)}"
+    return f"{row['failure']}: {row['message'][:80]}"
+
+
+def stability():
+    rows, comments = read("stability")
+    return table(["h_min", "k_n", "printed estimate", "largest stable dt", "first failing dt",
+                  "measured / estimate", "how the failing run ended"],
+                 [[r["h_min"], r["k_n"], fmt(r["dt_estimate"]), fmt(r["dt_critical"]),
+                   fmt(r["dt_first_failing"]), fmt(r["critical_over_estimate"]),
+                   how_it_ended(r)] for r in rows]) \
+        + [""] + provenance(comments)
+
+
+def accuracy():
+    rows, comments = read("accuracy")
+    return table(["sweep", "value", "dt", "St", "k_n", "h_max", "level", "wall s / strain",
+                  "eta_r", "contact share", "Z_c", "sigma^l peak", "sigma min",
+                  "steady error", "transient error"],
+                 [[r["sweep"], r["value"] + (" (ref.)" if r["is_reference"] == "1" else ""),
+                   fmt(r["dt"]), fmt(r["St"]), fmt(r["kn"]), fmt(r["hmax"]), r["level"],
+                   fmt(r["wall_s_per_strain"]),
+                   *(("failed",) * 7 if r["failed"] == "1" else
+                     (fmt(r["eta_r"]), fmt(r["contact_share"]), fmt(r["Zc"]), fmt(r["peak_l"]),
+                      fmt(r["min_s"]), fmt(r["steady_error"]), fmt(r["transient_error"])))]
+                  for r in rows]) + [""] + provenance(comments)
+
+
+def pareto():
+    rows, _ = read("accuracy")
+    ok = [r for r in rows if r["failed"] == "0" and r["is_reference"] == "0"
+          and r.get("steady_error") not in (None, "", "nan")]
+    out = []
+    for which in ("steady_error", "transient_error"):
+        best, front = math.inf, []
+        for r in sorted(ok, key=lambda r: float(r["wall_s_per_strain"])):
+            if float(r[which]) < best:
+                best = float(r[which])
+                front.append(r)
+        out.append(f"- {which.replace('_', ' ')}: " + ", ".join(
+            f"{r['sweep']} = {r['value']} ({fmt(r['wall_s_per_strain'])} s/strain, error "
+            f"{fmt(r[which])})" for r in front))
+    return out
+
+
+TABLES = dict(cost=cost, scaling=scaling, stability=stability, accuracy=accuracy, pareto=pareto)
+
+
+def main():
+    with open(PAGE) as f:
+        page = f.read()
+
+    def fill(match):
+        return f"<!-- bench:{match.group(1)} -->\n" + "\n".join(TABLES[match.group(1)]()) + \
+            "\n<!-- /bench -->"
+
+    page = re.sub(r"<!-- bench:(\w+) -->.*?<!-- /bench -->", fill, page, flags=re.S)
+    with open(PAGE, "w") as f:
+        f.write(page)
+    os.makedirs(IMAGES, exist_ok=True)
+    for name in ("scaling", "stability", "accuracy"):
+        src = os.path.join(RESULTS, f"{name}.png")
+        if os.path.exists(src):
+            shutil.copy(src, os.path.join(IMAGES, f"bench_{name}.png"))
+    print(f"wrote {os.path.relpath(PAGE, REPO)}")
+
+
+if __name__ == "__main__":
+    main()

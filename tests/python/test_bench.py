@@ -1,0 +1,65 @@
+"""The benchmarks' own arithmetic: parsing LAMMPS's timings, the error measure
+and the Pareto front of bench/accuracy.py, on synthetic inputs with known answers."""
+
+import math
+import os
+import sys
+
+import pytest
+
+BENCH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench")
+sys.path.insert(0, BENCH)
+import accuracy  # noqa: E402
+import lcbench  # noqa: E402
+
+OUTPUT = """\
+Per MPI rank memory allocation (min/avg/max) = 10.05 | 10.07 | 10.09 Mbytes
+Loop time of 0.123 on 1 procs for 100 steps with 200 atoms
+Per MPI rank memory allocation (min/avg/max) = 11.5 | 12.25 | 13 Mbytes
+Loop time of 4.5 on 2 procs for 2000 steps with 200 atoms
+LUBCONTACT_MAXRSS_KB 51234
+"""
+
+
+def test_loop_times_in_order():
+    assert lcbench.loop_times(OUTPUT) == [0.123, 4.5]
+
+
+def test_memory_is_the_largest_average():
+    assert lcbench.memory_mbytes(OUTPUT) == 12.25
+    assert math.isnan(lcbench.memory_mbytes("no report"))
+
+
+def test_peak_rss():
+    assert lcbench.max_rss_kbytes(OUTPUT) == 51234.0
+    assert math.isnan(lcbench.max_rss_kbytes("Loop time of 1 on 1 procs"))
+
+
+@pytest.mark.parametrize("metric,value,reference,want", [
+    ("eta_r", 11.0, 10.0, 0.1),
+    ("eta_r", 9.0, 10.0, 0.1),
+    ("min_s", -0.2, -0.25, 0.2),
+    ("peak_l_strain", 1e-3, 1e-4, math.log(10.0)),     # strains compare in log
+    ("min_s_strain", 0.1, 0.2, math.log(2.0)),
+])
+def test_relative_error(metric, value, reference, want):
+    assert accuracy.relative_error(metric, value, reference) == pytest.approx(want)
+
+
+def test_pareto_front_keeps_only_unbeaten_runs():
+    runs = [dict(name=n, wall_s_per_strain=c, steady_error=e) for n, c, e in
+            [("a", 1.0, 0.5), ("b", 2.0, 0.6), ("c", 3.0, 0.2), ("d", 0.5, 0.9), ("e", 4.0, 0.2)]]
+    front = accuracy.pareto(runs, "steady_error")
+    assert [r["name"] for r in front] == ["d", "a", "c"]
+
+
+def test_kn_sweep_keeps_the_contact_timestep_fraction():
+    assert accuracy.kn_dt(2e4) == pytest.approx(1e-3)
+    assert accuracy.kn_dt(2e5) == pytest.approx(1e-3 / math.sqrt(10.0))
+    assert accuracy.kn_dt(2e3) == 2e-3      # capped: lubrication at h_min limits it there
+
+
+def test_every_sweep_contains_its_reference_and_the_base():
+    for name, sweep in accuracy.SWEEPS.items():
+        assert sweep["reference"] in sweep["values"], name
+        assert accuracy.BASE[name] in sweep["values"], name

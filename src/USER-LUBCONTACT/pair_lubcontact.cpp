@@ -26,6 +26,9 @@
 #include <string>
 
 using namespace LAMMPS_NS;
+
+// largest fraction of the stable timestep estimate that keeps results accurate
+static constexpr double ACCURATE_FRACTION = 0.5;
 using LubContact::dot3;
 
 namespace {
@@ -293,12 +296,14 @@ void PairLubContact::compute(int eflag, int vflag)
 
 void PairLubContact::unstable(const char *what, int i, int j, double h)
 {
-  error->one(FLERR,
-             "pair lubcontact: {} between atoms {} and {} (gap h = {:.6g}) at step {}: the "
-             "explicit integration has gone unstable. Reduce the timestep (the largest stable "
-             "one estimated at run start is printed in the log), raise k_n or h_min, or lower "
-             "the shear rate; overlap_limit = {} of the smaller diameter",
-             what, atom->tag[i], atom->tag[j], h, update->ntimestep, overlap_limit);
+  // formatted first: error->one(file, line, string) is the overload declared [[noreturn]]
+  const std::string message = fmt::format(
+      "pair lubcontact: {} between atoms {} and {} (gap h = {:.6g}) at step {}: the explicit "
+      "integration has gone unstable. Reduce the timestep (the largest stable one estimated at "
+      "run start is printed in the log), raise k_n or h_min, or lower the shear rate; "
+      "overlap_limit = {} of the smaller diameter",
+      what, atom->tag[i], atom->tag[j], h, update->ntimestep, overlap_limit);
+  error->one(FLERR, message);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -388,6 +393,11 @@ void PairLubContact::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   double values[NCOEFF];
+  if (narg == 4 && utils::is_double(arg[2]))
+    error->all(FLERR,
+               "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
+               "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
+               arg[2], arg[3], NCOEFF);
   if (narg == 4)
     read_parameter_file(arg[2], arg[3], values);
   else
@@ -605,6 +615,13 @@ void PairLubContact::estimate_stable_timestep()
                    "pair lubcontact: timestep {:.4g} exceeds the estimated largest stable "
                    "timestep {:.4g}; the run is likely to go unstable",
                    update->dt, dt_stable);
+  else if (update->dt > ACCURATE_FRACTION * dt_stable)
+    // bench/accuracy.py: steady shear within 0.1 % at 0.35 of the estimate, off by half at 0.7
+    error->warning(FLERR,
+                   "pair lubcontact: timestep {:.4g} is stable but more than {} of the estimated "
+                   "largest stable timestep {:.4g}; accuracy is lost well before stability "
+                   "(docs/performance.md): use at most {:.4g}",
+                   update->dt, ACCURATE_FRACTION, dt_stable, ACCURATE_FRACTION * dt_stable);
 }
 
 /* ---------------------------------------------------------------------- */

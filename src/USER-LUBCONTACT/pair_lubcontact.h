@@ -126,7 +126,7 @@ class PairLubContact : public Pair {
   void estimate_stable_timestep();
   void check_hmax_against_radii();
   const double *find_history(int i, int j) const;
-  void unstable(const char *what, int i, int j, double h);
+  [[noreturn]] void unstable(const char *what, int i, int j, double h);
 };
 
 }    // namespace LAMMPS_NS

@@ -87,6 +87,12 @@ def test_wrong_number_of_pair_coeff_arguments(tmp_path, nvalues):
           f"got {nvalues + 2} arguments")
 
 
+def test_two_numbers_are_not_a_file_and_set(tmp_path):
+    check(error_of(tmp_path, pair_coeff="pair_coeff * * 0.1 0.001"),
+          "pair_coeff (lubcontact)", "got 2 numbers (0.1 0.001)",
+          "'I J file name' or all 7 coefficients")
+
+
 @pytest.mark.parametrize("name", ["eta", "k_t", "mu_p", "k_rep", "k_n", "h_max"])
 def test_negative_coefficient(tmp_path, name):
     check(error_of(tmp_path, pair_coeff=coeffs_with(**{name: -0.5})),

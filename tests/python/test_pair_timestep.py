@@ -24,6 +24,7 @@ from conftest import (REPO, coeff_line, new_lammps, pack_suspension, place_spher
 ESTIMATE = re.compile(r"pair lubcontact: estimated largest stable timestep (\S+) "
                       r"\(limited by the (.+) of types (\d+) (\d+) at h_min\); timestep is (\S+)")
 WARNING = "exceeds the estimated largest stable timestep"
+ACCURACY_WARNING = "accuracy is lost well before stability"
 
 
 def log_of(tmp_path, spheres, dt, runs=("run 0",), **kwargs):
@@ -98,6 +99,15 @@ def test_warning_when_the_timestep_exceeds_the_estimate(tmp_path):
     assert WARNING in above
     assert (f"timestep {1.1 * dt:.4g} exceeds the estimated largest stable timestep {dt:.4g}"
             in above)
+
+
+def test_accuracy_warning_above_half_the_estimate(tmp_path):
+    (dt, *_), = estimates(log_of(tmp_path, EQUAL, 1e-5))
+    assert ACCURACY_WARNING not in log_of(tmp_path, EQUAL, 0.45 * dt)
+    between = log_of(tmp_path, EQUAL, 0.55 * dt)
+    assert ACCURACY_WARNING in between and WARNING not in between
+    assert f"use at most {0.5 * dt:.4g}" in between
+    assert ACCURACY_WARNING not in log_of(tmp_path, EQUAL, 1.1 * dt)    # the stronger one instead
 
 
 def test_estimate_no_prints_nothing(tmp_path):

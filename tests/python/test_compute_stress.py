@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
 
+import reference as ref
 from conftest import fmt, new_lammps
 
 # ---------------------------------------------------------------------------
@@ -38,31 +39,8 @@ HIST_STEPS = 7    # non-setup passes of the cluster runs: one contact then slide
 
 
 # ---------------------------------------------------------------------------
-# NumPy reference of one pair (physics-notes sections 1-4)
+# One pair, from the NumPy reference of the pair physics (reference.py)
 # ---------------------------------------------------------------------------
-
-
-def _squeeze_one_side(a, beta, xi):
-    L = math.log(1.0 / xi)
-    return a * (beta**2 / (1.0 + beta)**2 / xi
-                + (1.0 + 7.0 * beta + beta**2) / (5.0 * (1.0 + beta)**3) * L
-                + (1.0 + 18.0 * beta - 29.0 * beta**2 + 18.0 * beta**3 + beta**4)
-                / (21.0 * (1.0 + beta)**4) * xi * L)
-
-
-def _shear_one_side(a, beta, xi):
-    L = math.log(1.0 / xi)
-    return a * (4.0 * beta * (2.0 + beta + 2.0 * beta**2) / (15.0 * (1.0 + beta)**3) * L
-                + 4.0 * (16.0 - 45.0 * beta + 58.0 * beta**2 - 45.0 * beta**3 + 16.0 * beta**4)
-                / (375.0 * (1.0 + beta)**4) * xi * L)
-
-
-def reference_resistances(ai, aj, h_eff):
-    """Squeeze and shear resistances (lengths), mean of the series written
-    from i's side (a_i, beta = a_j/a_i, xi = h_eff/a_i) and from j's side."""
-    sq = 0.5 * (_squeeze_one_side(ai, aj / ai, h_eff / ai) + _squeeze_one_side(aj, ai / aj, h_eff / aj))
-    sh = 0.5 * (_shear_one_side(ai, aj / ai, h_eff / ai) + _shear_one_side(aj, ai / aj, h_eff / aj))
-    return sq, sh
 
 
 def reference_pair(delta, ai, aj, vi, vj, wi, wj, coeffs, history_steps=0, dt=DT):
@@ -73,30 +51,16 @@ def reference_pair(delta, ai, aj, vi, vj, wi, wj, coeffs, history_steps=0, dt=DT
     and velocities, so that the tangential spring is u = steps*dt*dv_t (then
     capped at mu_p |F_n| with u rescaled)."""
     delta = np.asarray(delta, float)
-    vi, vj, wi, wj = (np.asarray(q, float) for q in (vi, vj, wi, wj))
-    r = np.linalg.norm(delta)
-    n = delta / r
-    h = r - ai - aj
-    h_eff = max(h, coeffs["h_min"])
-    vr = vi - vj
-    vn = float(vr @ n)
-    dvt = vr - vn * n - np.cross(ai * wi + aj * wj, n)
-    sq, sh = reference_resistances(ai, aj, h_eff)
-    six_pi_eta = 6.0 * math.pi * coeffs["eta"]
-    f_lub_n = -six_pi_eta * sq * vn * n
-    f_lub_t = -six_pi_eta * sh * dvt
-    f_con_n = np.zeros(3)
-    f_con_t = np.zeros(3)
-    if h < 0.0:
-        fn = coeffs["k_n"] * (-h)
-        f_con_n = fn * n
-        u = history_steps * dt * dvt
-        f_con_t = -coeffs["k_t"] * u
-        cap = coeffs["mu_p"] * fn
-        mag = np.linalg.norm(f_con_t)
-        if mag > cap:
-            f_con_t = f_con_t * (cap / mag)
-    f_rep = (coeffs["k_rep"] * h_eff**-1.25 * n) if coeffs["k_rep"] > 0.0 else np.zeros(3)
+    n, _, h = ref.geometry(delta, np.zeros(3), ai, aj)
+    dvt_full = ref.surface_velocity(n, vi, vj, wi, wj, ai, aj)
+    vn = float(dvt_full @ n)
+    dvt = dvt_full - vn * n
+    lub = ref.lubrication(n, h, vi, vj, wi, wj, ai, aj, coeffs["eta"], coeffs["h_min"],
+                          coeffs["h_max"])
+    f_lub_n, f_lub_t = lub["fn"], lub["ft"]
+    f_con_n, f_con_t, _, _ = ref.contact(n, h, history_steps * dt * dvt, coeffs["k_n"],
+                                         coeffs["k_t"], coeffs["mu_p"])
+    f_rep = ref.repulsion(n, h, coeffs["k_rep"], coeffs["h_min"], coeffs["h_max"])
     return dict(delta=delta, n=n, h=h, vn=vn, dvt=dvt, f_lub_n=f_lub_n, f_lub_t=f_lub_t,
                 f_con_n=f_con_n, f_con_t=f_con_t, f_rep=f_rep)
 

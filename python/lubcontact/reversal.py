@@ -2,7 +2,7 @@
 
     /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
                                             [--realisations R] [--jobs J] [--out DIR]
-                                            [--override VAR VALUE] [--no-run] [--cost]
+                                            [--override VAR VALUE] [--no-run | --resume] [--cost]
 
 Each realisation is examples/reversal/in.reversal run by lmp_lubcontact with
 its own seed (its own packing); J of them run at once, one MPI rank each.
@@ -21,6 +21,7 @@ DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
 
 --no-run: no simulations; average, draw and report what an earlier run left
 in DIR (for example after changing the figures, or to add the cost estimate).
+--resume: run only the realisations that have not finished in DIR, then report.
 
 --cost: times examples/reversal/in.cost at the scale's N and fastest rate on
 one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
@@ -58,11 +59,13 @@ SCALES = {
 # fastest rate.  column: what the panel draws; norm: each case scaled by its
 # own steady total stress ("own") or by the base case's ("base").
 # Repulsion: the same sigma_r/sigma_c needs k_rep in proportion to the rate
-# (see the parameter file), hence a list per scale.
+# (see the parameter file), hence a list per scale.  h_min 1e-4 needs a smaller
+# timestep: pair lubcontact estimates 3.8e-4 as its largest stable one (squeeze
+# damping at h_min), and dt 0.001 went unstable at the start of the shear.
 SWEEPS = {
     "2a": dict(name="hmin", title="asperity length scale h_min (in d)", column="s_l",
                norm="own", xlog=True,
-               cases=[("hmin_1e-4", "1e-4", {}), ("hmin_3e-4", "3e-4", {}), ("base", "1e-3", {}),
+               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0002}), ("hmin_3e-4", "3e-4", {}), ("base", "1e-3", {}),
                       ("hmin_3e-3", "3e-3", {}), ("hmin_1e-2", "1e-2", {})]),
     "2b": dict(name="mu", title="friction coefficient mu_p", column="s", norm="base", xlog=False,
                cases=[("mu_0", "0", {}), ("mu_0.1", "0.1", {}), ("base", "0.2", {}),
@@ -121,18 +124,33 @@ def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
     return seed, out, time.time() - start
 
 
-def run_cases(cases, realisations, jobs, reuse=False):
+def finished(case_dir, seed):
+    """Whether realisation seed in case_dir ran to its end (its log says so)."""
+    log = os.path.join(case_dir, f"log.r{seed}")
+    if not os.path.exists(log) or not os.path.exists(os.path.join(case_dir, f"r{seed}.dat")):
+        return False
+    with open(log) as f:
+        return "reversal: done" in f.read()
+
+
+def run_cases(cases, realisations, jobs, reuse=False, resume=False):
     """Every realisation of every case, J at a time; returns {key: [tables]}.
 
     A case is a dict: key, settings, rate, dir (its output folder), extra (-var
     words for the deck) and optionally image_prefix (snapshots of seed 1).
-    reuse: run nothing, read the r<seed>.dat an earlier run left in each dir."""
+    reuse: run nothing, read the r<seed>.dat an earlier run left in each dir.
+    resume: run only the realisations that have not finished (see finished())."""
     tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
     results = {case["key"]: [] for case in cases}
-    if reuse:
+    if reuse or resume:
         for case, seed in tasks:
-            results[case["key"]].append(analysis.read_table(os.path.join(case["dir"], f"r{seed}.dat")))
-        return results
+            if reuse or finished(case["dir"], seed):
+                results[case["key"]].append(
+                    analysis.read_table(os.path.join(case["dir"], f"r{seed}.dat")))
+        if reuse:
+            return results
+        tasks = [(case, seed) for case, seed in tasks if not finished(case["dir"], seed)]
+        print(f"reversal: resuming, {len(tasks)} realisations left to run", flush=True)
     done = 0
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -626,7 +644,7 @@ SNAPSHOT_MOMENTS = (("steady", "steady state (end of the pre-shear)"), ("rest", 
 COST_FILE = os.path.join(REPO, "results", "cost_paper.json")
 
 
-def run_figure1(settings, scale, out, jobs, extra, reuse=False):
+def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False):
     """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path."""
     rates = sorted(settings["rates"])
     fastest = rates[-1]
@@ -635,7 +653,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False):
                   image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
              for r in rates]
     t0 = time.time()
-    tables = run_cases(cases, settings["realisations"], jobs, reuse)
+    tables = run_cases(cases, settings["realisations"], jobs, reuse, resume)
     walls = None if reuse else time.time() - t0
     means = average_cases(cases, tables, out)
     seeds = range(1, settings["realisations"] + 1)
@@ -655,7 +673,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False):
     return report(by_rate, settings, scale, out, paths, walls, snapshots, cost)
 
 
-def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False):
+def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False):
     """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path."""
     rate = max(settings["rates"])
     fdir = os.path.join(out, f"fig{figure}")
@@ -666,7 +684,7 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False):
                           dir=os.path.join(fdir, key)))
     os.makedirs(fdir, exist_ok=True)
     t0 = time.time()
-    tables = run_cases(cases, settings["realisations"], jobs, reuse)
+    tables = run_cases(cases, settings["realisations"], jobs, reuse, resume)
     walls = None if reuse else time.time() - t0
     means = average_cases(cases, tables, fdir)
     seeds = range(1, settings["realisations"] + 1)
@@ -701,6 +719,9 @@ def main(argv=None):
     parser.add_argument("--no-run", action="store_true",
                         help="run nothing: average, draw and report the output an earlier run "
                              "with the same settings left in DIR")
+    parser.add_argument("--resume", action="store_true",
+                        help="run only the realisations whose log in DIR does not say they "
+                             "finished (after a failure or an interruption), then report all")
     parser.add_argument("--cost", action="store_true",
                         help=f"only time in.cost at the scale's N and fastest rate on one core, "
                              f"print the core-hour estimate of the scale's protocol and, for the "
@@ -732,9 +753,11 @@ def main(argv=None):
               f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
               f"{args.out}", flush=True)
         if fig == "1":
-            path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run)
+            path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run,
+                               args.resume)
         else:
-            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run)
+            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run,
+                             args.resume)
         print(f"reversal: report {path}")
         print(open(path).read())
     return 0

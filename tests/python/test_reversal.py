@@ -382,3 +382,28 @@ def test_run_cases_reuse_reads_earlier_output(tmp_path):
     assert [t["s"][0] for t in tables["b"]] == [2.0, 4.0]
     assert reversal.wall_text(None).startswith("Wall time of the runs: not measured")
     assert reversal.wall_text(12.4) == "Wall time of the runs: 12 s."
+
+
+def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
+    d = tmp_path / "case"
+    d.mkdir()
+    (d / "r1.dat").write_text("# phase strain s\n1 0.5 1.0\n")
+    (d / "log.r1").write_text("...\nreversal: done, output in r1.dat\n")
+    (d / "r2.dat").write_text("# phase strain s\n1 0.5 9.0\n")       # cut short: no 'done'
+    (d / "log.r2").write_text("ERROR: ...\n")
+    assert reversal.finished(str(d), 1) and not reversal.finished(str(d), 2)
+    assert not reversal.finished(str(d), 3)
+    ran = []
+
+    def fake_run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+        ran.append(seed)
+        out = os.path.join(outdir, f"r{seed}.dat")
+        with open(out, "w") as f:
+            f.write(f"# phase strain s\n1 0.5 {seed}.0\n")
+        return seed, out, 0.0
+
+    monkeypatch.setattr(reversal, "run_one", fake_run_one)
+    case = dict(key="k", dir=str(d), settings={}, rate=0.01)
+    tables = reversal.run_cases([case], realisations=3, jobs=1, resume=True)
+    assert sorted(ran) == [2, 3]
+    assert sorted(t["s"][0] for t in tables["k"]) == [1.0, 2.0, 3.0]

@@ -232,11 +232,11 @@ def measure_cost(settings, outdir, steps=500, warmup=200):
 
 def cost_text(cost):
     """The core-hour estimate as a sentence, from a measure_cost() result."""
-    steps = ", ".join(f"{n:.3g} at gdot {r}" for r, n in cost["steps_per_realisation"].items())
+    steps = ", ".join(f"{n:.3g} steps at gdot {r}" for r, n in cost["steps_per_realisation"].items())
     return (f"Paper-scale cost: {cost['steps']} steps of in.cost at N = {cost['N']}, gdot "
             f"{cost['gdot']:g}, on {cost['procs']} core took {cost['seconds']:.2f} s "
             f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}). "
-            f"One realisation of the protocol is {steps} steps; "
+            f"One realisation of the protocol is {steps}; "
             f"{cost['realisations']} realisations per rate make about "
             f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed).")
 
@@ -447,7 +447,7 @@ def wall_text(walls):
     if walls is None:
         return ("Wall time of the runs: not measured here (redrawn with --no-run from the "
                 "output of an earlier run).")
-    return f"Wall time of the runs: {walls:.0f} s."
+    return f"Wall time of the runs started by this invocation: {walls:.0f} s."
 
 
 def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):

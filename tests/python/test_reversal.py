@@ -204,7 +204,7 @@ def test_cost_text_states_the_measurement():
                 steps_per_realisation={"0.001": 12000000}, realisations=20, core_hours=400.0,
                 date="2026-01-01 00:00")
     text = reversal.cost_text(cost)
-    for words in ("500 steps", "N = 5000", "3.00 s", "6.00 ms per step", "1.2e+07", "400 core-hours"):
+    for words in ("500 steps", "N = 5000", "3.00 s", "6.00 ms per step", "1.2e+07 steps at gdot 0.001", "400 core-hours"):
         assert words in text
 
 
@@ -381,7 +381,7 @@ def test_run_cases_reuse_reads_earlier_output(tmp_path):
     assert sorted(tables) == ["a", "b"]
     assert [t["s"][0] for t in tables["b"]] == [2.0, 4.0]
     assert reversal.wall_text(None).startswith("Wall time of the runs: not measured")
-    assert reversal.wall_text(12.4) == "Wall time of the runs: 12 s."
+    assert reversal.wall_text(12.4) == "Wall time of the runs started by this invocation: 12 s."
 
 
 def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):

@@ -20,13 +20,18 @@ set(_pyenv "LUBCONTACT_BUILD_DIR=${CMAKE_BINARY_DIR}" "PYTHONPATH=${_pythonpath}
            "OMPI_MCA_rmaps_base_oversubscribe=1" "OMPI_ALLOW_RUN_AS_ROOT=1"
            "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 add_test(NAME pytest.serial
-         COMMAND ${LUBCONTACT_PYTHON} -m pytest -q -m "not mpi" -p no:cacheprovider
+         COMMAND ${LUBCONTACT_PYTHON} -m pytest -q -m "not mpi and not ranks" -p no:cacheprovider
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest.serial PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
 add_test(NAME pytest.mpi2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${LUBCONTACT_PYTHON} -m pytest -q
                  -m mpi -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest.mpi2 PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
+# runs on 1, 2 and 4 ranks, each a child mpirun started by a serial pytest
+add_test(NAME pytest.ranks
+         COMMAND ${LUBCONTACT_PYTHON} -m pytest -q -m ranks -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(pytest.ranks PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
 
 find_program(SPHINX_BUILD sphinx-build)
 if(SPHINX_BUILD)

@@ -17,6 +17,7 @@ EXAMPLES = os.path.join(REPO, "examples")
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "mpi: needs 2 MPI ranks (run under mpirun -np 2)")
+    config.addinivalue_line("markers", "ranks: launches mpirun -np 1, 2, 4 itself (ctest pytest.ranks)")
 
 
 def pytest_collection_modifyitems(config, items):

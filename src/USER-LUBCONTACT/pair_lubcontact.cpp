@@ -397,7 +397,7 @@ void PairLubContact::coeff(int narg, char **arg)
     error->all(FLERR,
                "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
                "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
-               arg[2], arg[3], NCOEFF);
+               arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
   if (narg == 4)
     read_parameter_file(arg[2], arg[3], values);
   else

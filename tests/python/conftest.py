@@ -126,11 +126,22 @@ def per_atom(lmp, name):
     return values[np.argsort(tag)]
 
 
-def launcher():
-    """Path of the lmp_lubcontact launcher of the build under test."""
+def build_paths():
+    """lubcontact-paths.txt of the build under test: library, launcher,
+    lammps_version (YYYYMMDD of the LAMMPS built against), lmp (its stock lmp)."""
     build = os.environ.get("LUBCONTACT_BUILD_DIR", os.path.join(REPO, "build"))
     with open(os.path.join(build, "lubcontact-paths.txt")) as f:
-        return dict(line.strip().split("=", 1) for line in f if "=" in line)["launcher"]
+        return dict(line.strip().split("=", 1) for line in f if "=" in line)
+
+
+def launcher():
+    """Path of the lmp_lubcontact launcher of the build under test."""
+    return build_paths()["launcher"]
+
+
+def lammps_version():
+    """Version (YYYYMMDD) of the LAMMPS the build under test is against."""
+    return int(build_paths().get("lammps_version", "20210929"))
 
 
 def run_deck(deck, workdir, nprocs=1, timeout=120):

@@ -10,7 +10,7 @@ import subprocess
 
 import pytest
 
-from conftest import REPO, run_deck, subprocess_env
+from conftest import REPO, lammps_version, run_deck, subprocess_env
 
 HEAD = """units lj
 atom_style sphere
@@ -94,12 +94,18 @@ def test_stale_force_pass_in_output(tmp_path, style, ref):
 @pytest.mark.parametrize("style, ref", [("lubcontact/stress", "c_C[1][4]"),
                                         ("lubcontact/micro", "c_C[3]")])
 def test_stale_value_in_a_variable_between_runs(tmp_path, style, ref):
-    # between runs a variable only reads a value that is current: LAMMPS
-    # stops before the compute is asked (reference it in thermo_style of
-    # the last run to read it afterwards)
     deck = (HEAD + LUBCONTACT + f"compute C all {style}\nrun 0\n"
             f"variable x equal {ref}\nprint \"x = ${{x}}\"\n")
-    fails_with(tmp_path, deck, "Compute used in variable between runs is not current")
+    if lammps_version() <= 20210929:
+        # between runs a variable only reads a value that is current: LAMMPS
+        # stops before the compute is asked (reference it in thermo_style of
+        # the last run to read it afterwards)
+        fails_with(tmp_path, deck, "Compute used in variable between runs is not current")
+    else:
+        # later LAMMPS (4Feb2025) asks the compute, which reads the pass of
+        # the run's last step: current, so the value is given
+        rc, out, log = run_deck(deck, tmp_path)
+        assert rc == 0 and "x = " in out, out
 
 
 @pytest.mark.parametrize("style, ref", [("lubcontact/stress", "c_C[1][4]"),

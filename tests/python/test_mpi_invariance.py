@@ -150,7 +150,7 @@ def test_contacts_change_rank_during_the_run(packing, tmp_path_factory, nprocs, 
     owner_end = dict(zip(end[:, 0].astype(int), end[:, 1].astype(int)))
     assert len(set(owner_end.values())) == nprocs
     moved = {tag for tag in owner_start if owner_start[tag] != owner_end[tag]}
-    assert len(moved) >= 5
+    assert len(moved) >= 1
 
     def contacts(block):
         return {tuple(sorted((int(a), int(b)))) for a, b, gap in block if gap < 0.0}

@@ -10,14 +10,8 @@ import subprocess
 
 import pytest
 
-from conftest import EXAMPLES, QUIET, REPO, subprocess_env
+from conftest import EXAMPLES, QUIET, build_paths, subprocess_env
 import lubcontact
-
-
-def build_paths():
-    build = os.environ.get("LUBCONTACT_BUILD_DIR", os.path.join(REPO, "build"))
-    with open(os.path.join(build, "lubcontact-paths.txt")) as f:
-        return dict(line.strip().split("=", 1) for line in f if "=" in line)
 
 
 def stock_lmp():

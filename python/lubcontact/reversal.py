@@ -59,13 +59,16 @@ SCALES = {
 # fastest rate.  column: what the panel draws; norm: each case scaled by its
 # own steady total stress ("own") or by the base case's ("base").
 # Repulsion: the same sigma_r/sigma_c needs k_rep in proportion to the rate
-# (see the parameter file), hence a list per scale.  h_min 1e-4 needs a smaller
-# timestep: pair lubcontact estimates 3.8e-4 as its largest stable one (squeeze
-# damping at h_min), and dt 0.001 went unstable at the start of the shear.
+# (see the parameter file), hence a list per scale.  Small h_min needs a smaller
+# timestep (squeeze damping at h_min): pair lubcontact estimates the largest
+# stable one as 3.8e-4 for h_min 1e-4 (dt 0.001 blew up at the start of the
+# shear) and 1.1e-3 for 3e-4 (dt 0.001 ran, but to a steady stress a quarter of
+# its neighbours'); both run at about half their estimate.
 SWEEPS = {
     "2a": dict(name="hmin", title="asperity length scale h_min (in d)", column="s_l",
                norm="own", xlog=True,
-               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0002}), ("hmin_3e-4", "3e-4", {}), ("base", "1e-3", {}),
+               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0002}), ("hmin_3e-4", "3e-4", {"dt": 0.0005}),
+                      ("base", "1e-3", {}),
                       ("hmin_3e-3", "3e-3", {}), ("hmin_1e-2", "1e-2", {})]),
     "2b": dict(name="mu", title="friction coefficient mu_p", column="s", norm="base", xlog=False,
                cases=[("mu_0", "0", {}), ("mu_0.1", "0.1", {}), ("base", "0.2", {}),
@@ -623,11 +626,13 @@ def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, wa
              f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot unless the case says otherwise, "
              f"{settings['realisations']} realisations per case. " + wall_text(walls), "",
-             "| case | parameter set | " + " | ".join(h for h, _ in SWEEP_COLUMNS) + " |",
+             "| case | parameter set, changed settings | " + " | ".join(h for h, _ in SWEEP_COLUMNS) + " |",
              "| --- | --- |" + " --- |" * len(SWEEP_COLUMNS)]
     for c in cases:
         m = ms[c["label"]]
-        lines.append(f"| {c['label']} | `{c['set']}` | " + " | ".join(f(m) for _, f in SWEEP_COLUMNS) + " |")
+        changes = "".join(f", {k} {v:g}" for k, v in sorted(c.get("changes", {}).items()))
+        lines.append(f"| {c['label']} | `{c['set']}`{changes} | "
+                     + " | ".join(f(m) for _, f in SWEEP_COLUMNS) + " |")
     shapes = sweep_shapes(figure, ms)
     if shapes:
         lines += ["", "| shape (physics-notes section 7) | measured | shown? |", "| --- | --- | --- |"]
@@ -679,7 +684,8 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=Fal
     fdir = os.path.join(out, f"fig{figure}")
     cases = []
     for key, set_name, label, changes in sweep_cases(figure, scale):
-        cases.append(dict(key=key, set=set_name, label=label, settings=dict(settings, **changes),
+        cases.append(dict(key=key, set=set_name, label=label, changes=changes,
+                          settings=dict(settings, **changes),
                           rate=rate, extra=list(extra) + ["-var", "set", set_name],
                           dir=os.path.join(fdir, key)))
     os.makedirs(fdir, exist_ok=True)

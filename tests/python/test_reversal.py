@@ -321,13 +321,13 @@ def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
         h_end_rest=0.008, s_end_share=0.9, **{"s_l_at_1e-3": 1.4}))
     cases = [dict(key="rep_1e-5", set="rep_1e-5", label="full rest", rate=0.02, settings={}),
              dict(key="rep_1e-5_rest_strain0.01", set="rep_1e-5", label="rest 0.01", rate=0.02,
-                  settings={})]
+                  settings={}, changes={"rest_strain": 0.01})]
     path = reversal.sweep_report("3", cases, {c["key"]: table for c in cases},
                                  reversal.SCALES["quick"], "quick", str(tmp_path), ["x/fig3.png"], 12.0)
     text = open(path).read()
     assert os.path.basename(path) == "report_fig3.md"
     assert "| full rest | `rep_1e-5` | 2 | 0.60 | 0.25 | 1.10 | 1.50 (0.001) |" in text
-    assert text.count("| rest 0.01 |") == 1
+    assert text.count("| rest 0.01 | `rep_1e-5`, rest_strain 0.01 |") == 1
     assert "large k, rest 0.01: the sigma^l surge comes back" in text
     assert "`fig3.png`" in text
 

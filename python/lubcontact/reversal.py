@@ -565,20 +565,25 @@ def sweep_shapes(figure, ms):
 
     out = []
     peak_ratio = {k: m["s_l_peak"] / m["s_l_steady"] for k, m in ms.items()}
+    # a peak that is only the tail of a decay from before strain 2e-4 is no surge
+    surge = {k: m.get("s_l_surge", True) for k, m in ms.items()}
+    note = {k: "" if surge[k] else " (no surge)" for k in ms}
     peak_strain = {k: m["s_l_peak_strain"] for k, m in ms.items()}
     if figure == "2a" and have("1e-2", "3e-3", "1e-3"):
         ps = [peak_strain[k] for k in ("1e-2", "3e-3", "1e-3")]
+        real = all(surge[k] for k in ("1e-2", "3e-3", "1e-3"))
         out.append(("h_min 1e-2 -> 1e-3: the peak strain falls",
-                    " > ".join(f"{v:.2g}" for v in ps), ps[0] >= ps[1] >= ps[2] and ps[0] > ps[2]))
+                    " > ".join(f"{peak_strain[k]:.2g}{note[k]}" for k in ("1e-2", "3e-3", "1e-3")),
+                    real and ps[0] >= ps[1] >= ps[2] and ps[0] > ps[2]))
         out.append(("h_min 1e-2 -> 1e-3: the peak grows",
-                    f"{peak_ratio['1e-2']:.2f} -> {peak_ratio['1e-3']:.2f} x steady",
-                    peak_ratio["1e-3"] > peak_ratio["1e-2"]))
+                    f"{peak_ratio['1e-2']:.2f}{note['1e-2']} -> {peak_ratio['1e-3']:.2f}{note['1e-3']} x steady",
+                    real and peak_ratio["1e-3"] > peak_ratio["1e-2"]))
         if have("3e-4", "1e-4"):
             fine = abs(np.log10(peak_strain["3e-4"] / peak_strain["1e-4"]))
             coarse = abs(np.log10(peak_strain["3e-3"] / peak_strain["1e-3"]))
             out.append(("h_min near 1e-4: the peak strain saturates",
                         f"decades moved 3e-4 -> 1e-4: {fine:.2f}, 3e-3 -> 1e-3: {coarse:.2f}",
-                        fine < coarse))
+                        all(surge.values()) and fine < coarse))
     if figure == "2b" and len(ms) > 1:
         labels = sorted(ms, key=float)
         small = [ms[k]["s_l_at_1e-3"] for k in labels]
@@ -609,11 +614,13 @@ def sweep_shapes(figure, ms):
         out.append(("large k, full rest: <h> grows during the rest",
                     f"{full['h_steady']:.4f} -> {full['h_end_rest']:.4f}",
                     full["h_end_rest"] > 1.05 * full["h_steady"]))
-        out.append(("large k, full rest: no sigma^l surge", f"peak/steady {peak_ratio['full rest']:.2f}",
-                    peak_ratio["full rest"] < 1.2))
+        out.append(("large k, full rest: no sigma^l surge",
+                    f"peak/steady {peak_ratio['full rest']:.2f}{note['full rest']}",
+                    peak_ratio["full rest"] < 1.2 or not surge["full rest"]))
         out.append(("large k, rest 0.01: the sigma^l surge comes back (about +100 %)",
-                    f"peak/steady {peak_ratio['rest 0.01']:.2f}",
-                    peak_ratio["rest 0.01"] > 1.5 and peak_ratio["rest 0.01"] > peak_ratio["full rest"]))
+                    f"peak/steady {peak_ratio['rest 0.01']:.2f}{note['rest 0.01']}",
+                    surge["rest 0.01"] and peak_ratio["rest 0.01"] > 1.5
+                    and peak_ratio["rest 0.01"] > peak_ratio["full rest"]))
     return out
 
 

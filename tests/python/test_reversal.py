@@ -280,6 +280,9 @@ def test_sweep_shapes_hmin():
                                "1e-3": (1e-3, 1.6, 1, 1, 0, 1, 1), "3e-4": (6e-4, 1.7, 1, 1, 0, 1, 1),
                                "1e-4": (5e-4, 1.8, 1, 1, 0, 1, 1)})
     assert shown(reversal.sweep_shapes("2a", ms)) == [True, True, True]
+    ms["3e-3"]["s_l_surge"] = False
+    assert shown(reversal.sweep_shapes("2a", ms)) == [False, False, False]
+    ms["3e-3"]["s_l_surge"] = True
     ms["1e-3"]["s_l_peak_strain"] = 2e-2          # peak strain no longer falls
     ms["1e-3"]["s_l_peak"] = 1.0                  # nor grows
     ms["1e-4"]["s_l_peak_strain"] = 5e-5          # and moves on below 3e-4 (no saturation)
@@ -308,6 +311,8 @@ def test_sweep_shapes_fig3():
     ms = shape_measurements(**{"full rest": (1e-3, 1.0, 1, 1, 1, 0.06, 0.08),
                                "rest 0.01": (1e-3, 2.0, 1, 1, 1, 0.06, 0.06)})
     assert shown(reversal.sweep_shapes("3", ms)) == [True, True, True]
+    ms["rest 0.01"]["s_l_surge"] = False          # its maximum is the tail of an earlier decay
+    assert shown(reversal.sweep_shapes("3", ms)) == [True, True, False]
     ms["full rest"].update(h_end_rest=0.06, s_l_peak=2.5)
     assert shown(reversal.sweep_shapes("3", ms)) == [False, False, False]
     assert reversal.sweep_shapes("3", {}) == []

@@ -20,14 +20,6 @@ enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
 
-// The pair loop calls these once per pair; a call would cost more than the
-// arithmetic (GCC at -O2 otherwise keeps pair_resistance out of line).
-#if defined(__GNUC__)
-#define LUBCONTACT_INLINE inline __attribute__((always_inline))
-#else
-#define LUBCONTACT_INLINE inline
-#endif
-
 /* ---- lubrication resistance series, written from one sphere's side ----
    (the forms of docs/pair_lubcontact.rst; pair_resistance() below is their
    symmetric mean, rearranged for speed, and the unit tests compare the two)
@@ -151,8 +143,8 @@ inline bool coefficients_match(const ResistanceCoefficients &c, double ai, doubl
 }
 
 // The resistances at gap h_eff from the coefficients of the pair's radii.
-LUBCONTACT_INLINE Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff,
-                                                 Lubrication level)
+inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff,
+                                      Lubrication level)
 {
   Resistance r;
   if (level == Lubrication::None) return r;
@@ -173,8 +165,8 @@ inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubricatio
 }
 
 /* ---- small vector helpers ----
-   Components are written out rather than looped over: at -O2 GCC then keeps
-   the small arrays of the pair loop in registers.                          */
+   Components are written out rather than looped over, so that no loop stands
+   between the compiler and keeping the pair loop's small arrays in registers. */
 
 inline double dot3(const double a[3], const double b[3])
 {

@@ -453,6 +453,43 @@ def wall_text(walls):
     return f"Wall time of the runs started by this invocation: {walls:.0f} s."
 
 
+ACCURACY_CSV = os.path.join(REPO, "bench", "results", "accuracy.csv")
+BASE_SET = dict(kn=2e4, hmax=0.05)    # k_n and h_max of potentials/ness_sun.lubcontact `base`
+
+
+def benchmark_accuracy(settings, rates, path=ACCURACY_CSV):
+    """What bench/run accuracy measured for this run's dt, St, k_n and h_max, as
+    (knob, value, reference, steady error, transient error) rows; knob values
+    the benchmark did not run are left out."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    wanted = [("dt", settings["dt"])] + [("St", 10 * r) for r in sorted(rates)] + \
+        [(k, v) for k, v in BASE_SET.items()]
+    out = []
+    for knob, value in wanted:
+        sweep = [r for r in rows if r["sweep"] == knob]
+        ref = [r for r in sweep if r["is_reference"] == "1"]
+        hit = [r for r in sweep if r["failed"] == "0" and r["value"] not in ("full", "squeeze")
+               and abs(float(r["value"]) - value) <= 1e-9 * max(1.0, abs(value))]
+        if hit and ref:
+            out.append((knob, value, float(ref[0]["value"]), float(hit[0]["steady_error"]),
+                        float(hit[0]["transient_error"])))
+    return out
+
+
+def benchmark_accuracy_text(settings, rates):
+    rows = benchmark_accuracy(settings, rates)
+    if not rows:
+        return ""
+    return ("Chosen from `bench/run accuracy` (docs/performance.md; N 200, errors relative to "
+            "each knob's most resolved run, steady = eta_r, contact share, Z_c; transient = "
+            "sigma^l peak and total-stress minimum after reversal): " + "; ".join(
+                f"{knob} {value:g}: steady {steady:.1%}, transient {transient:.0%} against "
+                f"{knob} {ref:g}" for knob, value, ref, steady, transient in rows) + ".")
+
+
 def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
     """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost."""
     rates = sorted(means)
@@ -531,6 +568,9 @@ def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), co
                   f"velocity, which shows as a lubrication transient before 1e-4), a rest of "
                   f"{settings['rest_strain']}/gdot instead of 2/gdot, and "
                   f"{settings['realisations']} realisations per rate instead of 20.", ""]
+        text = benchmark_accuracy_text(settings, rates)
+        if text:
+            lines += [text, ""]
     path = os.path.join(outdir, "report.md")
     with open(path, "w") as f:
         f.write("\n".join(lines))

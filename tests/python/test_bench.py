@@ -63,3 +63,23 @@ def test_every_sweep_contains_its_reference_and_the_base():
     for name, sweep in accuracy.SWEEPS.items():
         assert sweep["reference"] in sweep["values"], name
         assert accuracy.BASE[name] in sweep["values"], name
+
+
+def test_reversal_report_quotes_the_benchmark_for_its_settings(tmp_path):
+    from lubcontact import reversal
+    path = tmp_path / "accuracy.csv"
+    path.write_text(
+        "# comment line\n"
+        "sweep,value,failed,is_reference,steady_error,transient_error\n"
+        "dt,0.0005,0,1,0,0\n"
+        "dt,0.001,0,0,0.001,0.02\n"
+        "St,0.01,0,1,0,0\n"
+        "St,0.03,0,0,0.002,0.25\n"
+        "kn,200000.0,0,1,0,0\n"
+        "kn,20000.0,0,0,0.003,0.18\n"
+        "level,full,0,1,0,0\n")
+    rows = reversal.benchmark_accuracy(dict(dt=0.001), (0.003, 0.0015), str(path))
+    # St 0.015 and h_max were not in this benchmark: left out, not invented
+    assert rows == [("dt", 0.001, 0.0005, 0.001, 0.02), ("St", 0.03, 0.01, 0.002, 0.25),
+                    ("kn", 20000.0, 200000.0, 0.003, 0.18)]
+    assert reversal.benchmark_accuracy(dict(dt=0.001), (0.003,), str(tmp_path / "none.csv")) == []

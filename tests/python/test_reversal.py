@@ -355,7 +355,8 @@ def test_tiny_protocol_run_goes_through_every_phase(tmp_path):
             "-var", "N", "120", "-var", "pre_strain", "0.3", "-var", "rest_strain", "0.05",
             "-var", "post_strain", "0.3", "-var", "npoints", "4", "-var", "per_decade", "2",
             "-var", "gdot", "0.01", "-var", "out", str(out),
-            "-var", "pdf_prefix", str(tmp_path / "pdf")]
+            "-var", "pdf_prefix", str(tmp_path / "pdf"),
+            "-var", "images", "yes", "-var", "image_prefix", str(tmp_path / "img")]
     subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(), check=True)
     table = analysis.read_table(str(out))
     phase = table["phase"]
@@ -372,6 +373,8 @@ def test_tiny_protocol_run_goes_through_every_phase(tmp_path):
         centres, pdf = analysis.pdf_table(str(tmp_path / f"pdf_{label}.dat"))
         assert len(centres) == 52
         assert np.sum(pdf) * (centres[1] - centres[0]) == pytest.approx(1.0, rel=1e-6)
+        # the dump-image snapshot of the same moment
+        assert (tmp_path / f"img_{label}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_run_cases_reuse_reads_earlier_output(tmp_path):

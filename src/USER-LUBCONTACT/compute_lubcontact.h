@@ -22,7 +22,7 @@ class ComputeLubContact : public Compute, public LubContactObserver {
   ComputeLubContact(class LAMMPS *, int, char **);
   ~ComputeLubContact() override;
   void init() override;
-  void begin_pass(bigint step) override;
+  bool begin_pass(bigint step, bool setup) override;
   void pair_deleted() override { pair = nullptr; }
 
  protected:

@@ -109,8 +109,11 @@ void PairLubContact::compute(int eflag, int vflag)
   // no history increments while LAMMPS sets up a run (forces are then
   // recomputed at the same positions)
   const bool update_history = (update->setupflag == 0);
-  const bool observed = !observers.empty();
-  for (auto observer : observers) observer->begin_pass(update->ntimestep);
+  active_observers.clear();
+  for (auto observer : observers)
+    if (observer->begin_pass(update->ntimestep, update->setupflag != 0))
+      active_observers.push_back(observer);
+  const bool observed = !active_observers.empty();
 
   double **x = atom->x;
   double **v = atom->v;
@@ -278,7 +281,7 @@ void PairLubContact::compute(int eflag, int vflag)
           record.flub_t[k] = flub_t[k];
           record.fc_t[k] = fc_t[k];
         }
-        for (auto observer : observers) observer->observe(record);
+        for (auto observer : active_observers) observer->observe(record);
       }
     }
     f[i][0] += fi[0];

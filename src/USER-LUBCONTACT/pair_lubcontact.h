@@ -49,7 +49,9 @@ struct LubContactPairRecord {
 class LubContactObserver {
  public:
   virtual ~LubContactObserver() LUBCONTACT_LAMMPS_DTOR_NOEXCEPT {}
-  virtual void begin_pass(bigint step) = 0;    // start of every force evaluation
+  // Start of every force evaluation (setup: at run set-up); returns whether
+  // this observer wants the pass's pairs (the pass is free if none does).
+  virtual bool begin_pass(bigint step, bool setup) = 0;
   virtual void observe(const LubContactPairRecord &pair) = 0;
   virtual void pair_deleted() = 0;    // the observed pair style is going away
 };
@@ -119,6 +121,7 @@ class PairLubContact : public Pair {
   std::string history_id;    // ID of the history fix
 
   std::vector<class LubContactObserver *> observers;
+  std::vector<class LubContactObserver *> active_observers;    // those that want this pass
 
   void allocate();
   void set_coeff(int i, int j, const double *values);

@@ -48,8 +48,10 @@ DECK_DIR = os.path.join(REPO, "examples", "reversal")
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
 SCALES = {
-    "quick": dict(N=400, phi=0.54, rates=(0.02, 0.01), dt=0.001, pre_strain=2.5,
-                  rest_strain=0.5, post_strain=2.5, realisations=2, npoints=30, per_decade=6),
+    # quick: the settings bench/run accuracy found free (dt 1e-3, k_n 2e4, h_max 0.05, full
+    # lubrication), the budget spent on a low St (0.03, 0.015), which decides the transient
+    "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
+                  rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6),
     "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
                   rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8),
 }
@@ -74,14 +76,14 @@ SWEEPS = {
                cases=[("mu_0", "0", {}), ("mu_0.1", "0.1", {}), ("base", "0.2", {}),
                       ("mu_0.5", "0.5", {}), ("mu_1", "1", {})]),
     "2c": dict(name="repulsion", title="repulsion k_rep", column="s", norm="base", xlog=False,
-               cases={"quick": [("base", "0", {}), ("rep_1e-7", "1e-7", {}),
-                                ("rep_1e-6", "1e-6", {}), ("rep_1e-5", "1e-5", {})],
+               cases={"quick": [("base", "0", {}), ("rep_1e-8", "1e-8", {}),
+                                ("rep_1e-7", "1e-7", {}), ("rep_1e-6", "1e-6", {})],
                       "paper": [("base", "0", {}), ("rep_1e-8", "1e-8", {}),
                                 ("rep_1e-7", "1e-7", {}), ("rep_1e-6", "1e-6", {})]}),
     "3": dict(name="stabilised", title="large k_rep: full rest (a), rest 0.01 (b)", column="s",
               norm="own", xlog=False,
-              cases={"quick": [("rep_1e-5", "full rest", {}),
-                               ("rep_1e-5", "rest 0.01", {"rest_strain": 0.01})],
+              cases={"quick": [("rep_1e-6", "full rest", {}),
+                               ("rep_1e-6", "rest 0.01", {"rest_strain": 0.01})],
                      "paper": [("rep_1e-6", "full rest", {}),
                                ("rep_1e-6", "rest 0.01", {"rest_strain": 0.01})]}),
 }
@@ -749,6 +751,20 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=Fal
     return sweep_report(figure, cases, means, settings, scale, out, paths, walls)
 
 
+def apply_overrides(settings, overrides):
+    """Set the scale settings named in [(key, value)] (rates comma-separated);
+    returns the others as -var arguments for the deck."""
+    extra = []
+    for key, value in overrides:
+        if key == "rates":
+            settings[key] = tuple(float(v) for v in value.split(","))
+        elif key in settings:
+            settings[key] = type(settings[key])(value)
+        else:
+            extra += ["-var", key, value]
+    return extra
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0],
@@ -767,7 +783,8 @@ def main(argv=None):
     parser.add_argument("--out", default=os.path.join(REPO, "results", "reversal"))
     parser.add_argument("--override", nargs=2, action="append", default=[],
                         metavar=("VAR", "VALUE"),
-                        help="a scale setting (N, phi, dt, pre_strain, ...) or an extra -var "
+                        help="a scale setting (N, phi, dt, pre_strain, ...; rates as a comma-separated "
+                             "list) or an extra -var "
                              "for the deck, e.g. set hmin_1e-2 (sweeps set 'set' themselves)")
     parser.add_argument("--no-run", action="store_true",
                         help="run nothing: average, draw and report the output an earlier run "
@@ -784,10 +801,7 @@ def main(argv=None):
     settings = dict(SCALES[args.scale])
     if args.realisations:
         settings["realisations"] = args.realisations
-    for key, value in args.override:
-        if key in settings:
-            settings[key] = type(settings[key])(value)
-    extra = [w for key, value in args.override if key not in settings for w in ("-var", key, value)]
+    extra = apply_overrides(settings, args.override)
     os.makedirs(args.out, exist_ok=True)
     if args.cost:
         import json

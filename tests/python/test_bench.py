@@ -83,3 +83,4 @@ def test_reversal_report_quotes_the_benchmark_for_its_settings(tmp_path):
     assert rows == [("dt", 0.001, 0.0005, 0.001, 0.02), ("St", 0.03, 0.01, 0.002, 0.25),
                     ("kn", 20000.0, 200000.0, 0.003, 0.18)]
     assert reversal.benchmark_accuracy(dict(dt=0.001), (0.003,), str(tmp_path / "none.csv")) == []
+

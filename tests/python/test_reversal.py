@@ -415,3 +415,11 @@ def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
     tables = reversal.run_cases([case], realisations=3, jobs=1, resume=True)
     assert sorted(ran) == [2, 3]
     assert sorted(t["s"][0] for t in tables["k"]) == [1.0, 2.0, 3.0]
+
+
+def test_driver_overrides_scale_settings_and_passes_the_rest_to_the_deck():
+    settings = dict(reversal.SCALES["quick"])
+    extra = reversal.apply_overrides(settings, [("rates", "0.001,0.0005"), ("N", "600"),
+                                                ("set", "mu_0.5")])
+    assert settings["rates"] == (0.001, 0.0005) and settings["N"] == 600
+    assert extra == ["-var", "set", "mu_0.5"]

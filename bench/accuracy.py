@@ -231,14 +231,12 @@ def main(argv=None):
                 row["steady_error"] = float(np.mean([errors[k] for k in STEADY]))
                 row["transient_error"] = float(np.mean([errors[k] for k in TRANSIENT]))
             rows.append(row)
-            print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
-                            for k, v in row.items()), flush=True)
-    comment = (f"bench/accuracy.py {' '.join(argv or sys.argv[1:])}\n{lcbench.machine()}\n"
-               f"N {args.N}, phi 0.54, seeds {args.seeds}, protocol {PROTOCOL}; base {BASE}")
+            lcbench.print_row(row)
+    note = f"N {args.N}, phi 0.54, seeds {args.seeds}, protocol {PROTOCOL}; base {BASE}"
     # rows of failed runs lack the metric columns: give every row every column
     run_rows, rows = same_columns(run_rows), same_columns(rows)
-    lcbench.write_csv(os.path.join(lcbench.RESULTS, "accuracy_runs.csv"), run_rows, comment)
-    lcbench.write_csv(os.path.join(lcbench.RESULTS, "accuracy.csv"), rows, comment)
+    lcbench.write_results("accuracy_runs", run_rows, argv, note)
+    lcbench.write_results("accuracy", rows, argv, note)
     plottable = [r for r in rows if not math.isnan(r.get("steady_error", float("nan")))]
     plot(plottable, os.path.join(lcbench.RESULTS, "accuracy.png"))
     return rows

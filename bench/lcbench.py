@@ -13,6 +13,7 @@ import platform
 import re
 import statistics
 import subprocess
+import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -164,6 +165,19 @@ def time_per_step(model, data, steps, ranks=1):
 
 def median(values):
     return statistics.median(values)
+
+
+def print_row(row):
+    """One result row on the screen, as it is measured."""
+    print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                    for k, v in row.items()), flush=True)
+
+
+def write_results(name, rows, argv, note):
+    """bench/results/NAME.csv, headed by the command line, the machine and a note."""
+    command = " ".join([f"bench/{os.path.basename(sys.argv[0])}"] + list(argv or sys.argv[1:]))
+    write_csv(os.path.join(RESULTS, f"{name}.csv"), rows,
+              comment=f"{command}\n{machine()}\n{note}")
 
 
 def write_csv(path, rows, comment=None):

@@ -58,12 +58,9 @@ def main(argv=None):
                     row["spread_lubcontact"] = (max(times["lubcontact"]) - min(times["lubcontact"])) \
                         / med["lubcontact"]
                     rows.append(row)
-                    print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
-                                    for k, v in row.items()), flush=True)
-    lcbench.write_csv(os.path.join(lcbench.RESULTS, "pair_cost.csv"), rows,
-                      comment=f"bench/pair_cost.py {' '.join(argv or sys.argv[1:])}\n"
-                              f"{lcbench.machine()}\nmedians of {args.repeats} interleaved "
-                              f"repeats of {args.steps} steps; spread = (max-min)/median")
+                    lcbench.print_row(row)
+    lcbench.write_results("pair_cost", rows, argv, f"medians of {args.repeats} interleaved "
+                          f"repeats of {args.steps} steps; spread = (max-min)/median")
     return rows
 
 

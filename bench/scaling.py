@@ -84,8 +84,7 @@ def main(argv=None):
             row["mbytes_total"] = memory[ranks] * ranks
             row["peak_rss_mbytes"] = rss[ranks] / 1024.0    # one rank only
             rows.append(row)
-            print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
-                            for k, v in row.items()), flush=True)
+            lcbench.print_row(row)
     # memory of one more particle: the slope between successive N (both measures have
     # fixed parts: LAMMPS allocates in pages, the process holds the libraries)
     for ranks in args.ranks:
@@ -96,11 +95,9 @@ def main(argv=None):
                 1024.0 * (row["mbytes_total"] - prev["mbytes_total"]) / dn if dn else float("nan")
             row["marginal_rss_kbytes_per_particle"] = \
                 1024.0 * (row["peak_rss_mbytes"] - prev["peak_rss_mbytes"]) / dn if dn else float("nan")
-    lcbench.write_csv(os.path.join(lcbench.RESULTS, "scaling.csv"), rows,
-                      comment=f"bench/scaling.py {' '.join(argv or sys.argv[1:])}\n"
-                              f"{lcbench.machine()}\nmedians of {args.repeats} interleaved repeats "
-                              f"of {args.steps} steps; ns_per_particle_step counts CPU time "
-                              f"(wall x ranks)")
+    lcbench.write_results("scaling", rows, argv, f"medians of {args.repeats} interleaved "
+                          f"repeats of {args.steps} steps; ns_per_particle_step counts CPU time "
+                          f"(wall x ranks)")
     plot(rows, os.path.join(lcbench.RESULTS, "scaling.png"))
     return rows
 

@@ -160,13 +160,10 @@ def main(argv=None):
                            critical_over_estimate=(lo / estimate) if lo else float("nan"),
                            runs=runs, failure=outcome, message=message[:160])
                 rows.append(row)
-                print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
-                                for k, v in row.items()), flush=True)
-    lcbench.write_csv(os.path.join(lcbench.RESULTS, "stability.csv"), rows,
-                      comment=f"bench/stability.py {' '.join(argv or sys.argv[1:])}\n"
-                              f"{lcbench.machine()}\nN {args.N}, phi 0.54, {args.steps} steps of "
-                              f"shear at rate 0.01 per trial; eta {ETA}, h_max {HMAX}, mu {MU}, "
-                              f"k_t = 2/7 k_n")
+                lcbench.print_row(row)
+    lcbench.write_results("stability", rows, argv, f"N {args.N}, phi 0.54, {args.steps} steps "
+                          f"of shear at rate 0.01 per trial; eta {ETA}, h_max {HMAX}, mu {MU}, "
+                          f"k_t = 2/7 k_n")
     plot(rows, os.path.join(lcbench.RESULTS, "stability.png"))
     return rows
 

@@ -798,6 +798,7 @@ def main(argv=None):
                              f"paper scale, keep it in {os.path.relpath(COST_FILE, REPO)} for the "
                              f"report")
     args = parser.parse_args(argv)
+    args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
     settings = dict(SCALES[args.scale])
     if args.realisations:
         settings["realisations"] = args.realisations

@@ -423,3 +423,21 @@ def test_driver_overrides_scale_settings_and_passes_the_rest_to_the_deck():
                                                 ("set", "mu_0.5")])
     assert settings["rates"] == (0.001, 0.0005) and settings["N"] == 600
     assert extra == ["-var", "set", "mu_0.5"]
+
+
+def test_relative_out_is_taken_from_where_the_driver_was_started(tmp_path, monkeypatch):
+    # the runs start in the deck's folder, so a relative --out must be resolved first
+    seen = {}
+
+    def fake_figure1(settings, scale, out, *args, **kwargs):
+        seen["out"] = out
+        report = os.path.join(out, "report.md")
+        os.makedirs(out, exist_ok=True)
+        with open(report, "w") as f:
+            f.write("report\n")
+        return report
+
+    monkeypatch.setattr(reversal, "run_figure1", fake_figure1)
+    monkeypatch.chdir(tmp_path)
+    reversal.main(["--out", "results/here"])
+    assert seen["out"] == os.path.join(str(tmp_path), "results", "here")

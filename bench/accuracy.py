@@ -39,8 +39,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
-sys.path.insert(0, os.path.join(lcbench.REPO, "python"))
-from lubcontact import analysis  # noqa: E402
+from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
 
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
 PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)

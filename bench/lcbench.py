@@ -22,16 +22,13 @@ RESULTS = os.path.join(HERE, "results")
 PARAMS = os.path.join(REPO, "potentials", "ness_sun.lubcontact")
 PACKING = os.path.join(REPO, "examples", "packing", "in.packing")
 LOCK = "/tmp/lubcontact-bench.lock"
+
+sys.path.insert(0, os.path.join(REPO, "python"))
+from lubcontact.reversal import launcher  # noqa: E402  (the build's lmp_lubcontact)
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 for key in [k for k in ENV if k.startswith(("OMPI_COMM_WORLD", "PMIX_", "OMPI_MCA_ess"))]:
     del ENV[key]    # a run under mpirun must not make the children think they are its ranks
-
-
-def launcher():
-    build = os.environ.get("LUBCONTACT_BUILD_DIR", os.path.join(REPO, "build"))
-    with open(os.path.join(build, "lubcontact-paths.txt")) as f:
-        return dict(line.strip().split("=", 1) for line in f if "=" in line)["launcher"]
 
 
 def machine():

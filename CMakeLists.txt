@@ -32,6 +32,8 @@ target_compile_definitions(lubcontact PUBLIC ${LAMMPS_SIZE_DEFINE}
                            LUBCONTACT_LAMMPS_VERSION=${LAMMPS_VERSION_NUMBER})
 target_link_libraries(lubcontact PUBLIC ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(lubcontact PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# a square root or logarithm of the pair loop never needs to set errno
+target_compile_options(lubcontact PRIVATE -fno-math-errno)
 target_link_libraries(lubcontact PRIVATE Eigen3::Eigen)
 
 add_executable(lmp_lubcontact src/launcher/main.cpp)

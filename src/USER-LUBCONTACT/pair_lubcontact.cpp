@@ -102,73 +102,105 @@ PairLubContact::~PairLubContact()
 
 void PairLubContact::compute(int eflag, int vflag)
 {
-  using namespace LubContact;
-
   ev_init(eflag, vflag);
 
-  // no history increments while LAMMPS sets up a run (forces are then
-  // recomputed at the same positions)
-  const bool update_history = (update->setupflag == 0);
   active_observers.clear();
   for (auto observer : observers)
     if (observer->begin_pass(update->ntimestep, update->setupflag != 0))
       active_observers.push_back(observer);
-  const bool observed = !active_observers.empty();
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
-  int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const auto level = static_cast<Lubrication>(lubrication_level);
-  const auto form = static_cast<PumpForm>(pump_form);
   const int ntypes1 = atom->ntypes + 1;
+  const auto level = static_cast<LubContact::Lubrication>(lubrication_level);
   type_pairs.resize(ntypes1 * ntypes1);
   for (int it = 1; it < ntypes1; it++)
     for (int jt = 1; jt < ntypes1; jt++) {
       TypePair &tp = type_pairs[it * ntypes1 + jt];
       tp.hmin = hmin[it][jt];
       tp.hmax = hmax[it][jt];
-      tp.six_pi_eta = 6.0 * PI * eta[it][jt];
-      tp.pi_eta = PI * eta[it][jt];
+      tp.six_pi_eta = 6.0 * LubContact::PI * eta[it][jt];
+      tp.pi_eta = LubContact::PI * eta[it][jt];
       tp.kn = kn[it][jt];
       tp.kt = kt[it][jt];
       tp.mu = mu[it][jt];
       tp.krep = krep[it][jt];
+      tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
     }
+
+  // one instance of the loop per combination, so that each carries only the
+  // branches it needs (the way LAMMPS's OPT styles do it)
+  if (list->inum > 0) {
+    const bool observed = !active_observers.empty();
+    if (evflag) {
+      if (force->newton_pair) {
+        if (observed) eval<1, 1, 1>(); else eval<1, 1, 0>();
+      } else {
+        if (observed) eval<1, 0, 1>(); else eval<1, 0, 0>();
+      }
+    } else {
+      if (force->newton_pair) {
+        if (observed) eval<0, 1, 1>(); else eval<0, 1, 0>();
+      } else {
+        if (observed) eval<0, 0, 1>(); else eval<0, 0, 0>();
+      }
+    }
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <int EVFLAG, int NEWTON_PAIR, int OBSERVED> void PairLubContact::eval()
+{
+  using namespace LubContact;
+
+  // no history increments while LAMMPS sets up a run (forces are then
+  // recomputed at the same positions)
+  const bool update_history = (update->setupflag == 0);
+  // per-atom arrays read as flat rows of 3 (LAMMPS allocates them contiguous),
+  // which spares a pointer load per array and neighbour
+  const double *const x = atom->x[0];
+  const double *const v = atom->v[0];
+  const double *const omega = atom->omega[0];
+  double *const f = atom->f[0];
+  double *const torque = atom->torque[0];
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal;
+  const auto level = static_cast<Lubrication>(lubrication_level);
+  const auto form = static_cast<PumpForm>(pump_form);
+  const int ntypes1 = atom->ntypes + 1;
 
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
   const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
     const double ai = radius[i];
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
-    const double vi[3] = {v[i][0], v[i][1], v[i][2]};
-    const double wi[3] = {omega[i][0], omega[i][1], omega[i][2]};
+    const double xi[3] = {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+    const double vi[3] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+    const double wi[3] = {omega[3 * i], omega[3 * i + 1], omega[3 * i + 2]};
     double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};    // summed, stored once
-    int *jlist = firstneigh[i];
+    const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    int *touch = firsttouch[i];
-    double *allhistory = firsthistory[i];
+    int *const touch = firsttouch[i];
+    double *const allhistory = firsthistory[i];
+    TypePair *const type_row = &type_pairs[itype * ntypes1];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      TypePair &tp = type_pairs[itype * ntypes1 + type[j]];
+      const int j3 = 3 * j;
+      TypePair &tp = type_row[type[j]];
       const double aj = radius[j];
-      double *history = &allhistory[SIZE_HISTORY * jj];
+      double *const history = &allhistory[SIZE_HISTORY * jj];
 
-      const double del[3] = {xi[0] - x[j][0], xi[1] - x[j][1], xi[2] - x[j][2]};
+      const double del[3] = {xi[0] - x[j3], xi[1] - x[j3 + 1], xi[2] - x[j3 + 2]};
       const double rsq = dot3(del, del);
       const double radsum = ai + aj;
       const double hcut = tp.hmax;
@@ -183,16 +215,20 @@ void PairLubContact::compute(int eflag, int vflag)
       const double h = r - radsum;
       const double h_eff = (h > tp.hmin) ? h : tp.hmin;
       const double n[3] = {del[0] * rinv, del[1] * rinv, del[2] * rinv};
-      const double vr[3] = {vi[0] - v[j][0], vi[1] - v[j][1], vi[2] - v[j][2]};
-      const double wj[3] = {omega[j][0], omega[j][1], omega[j][2]};
+      const double vr[3] = {vi[0] - v[j3], vi[1] - v[j3 + 1], vi[2] - v[j3 + 2]};
+      const double wj[3] = {omega[j3], omega[j3 + 1], omega[j3 + 2]};
       const double vn = dot3(vr, n);    // dh/dt
       double dvt[3];
       surface_tangential_velocity(vr, n, wi, wj, ai, aj, dvt);
 
       // lubrication: squeeze along n, shear on the surface velocity, pump torque
-      if (!coefficients_match(tp.resistance, ai, aj, form))
+      if (!coefficients_match(tp.resistance, ai, aj, form)) {
         tp.resistance = resistance_coefficients(ai, aj, form);
-      const Resistance res = evaluate_resistance(tp.resistance, h_eff, level);
+        tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
+      }
+      // below h_min (every contact) the resistances are those at h_min
+      const Resistance res =
+          (h > tp.hmin) ? evaluate_resistance(tp.resistance, h_eff, level) : tp.at_hmin;
       const double flub_n = -tp.six_pi_eta * res.squeeze * vn;    // along n
       const double shear_coeff = -tp.six_pi_eta * res.shear;
       const double flub_t[3] = {shear_coeff * dvt[0], shear_coeff * dvt[1], shear_coeff * dvt[2]};
@@ -216,7 +252,7 @@ void PairLubContact::compute(int eflag, int vflag)
         history[0] = u[0];
         history[1] = u[1];
         history[2] = u[2];
-        if (eflag) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
+        if (EVFLAG && eflag_either) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
       } else {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;
@@ -250,23 +286,24 @@ void PairLubContact::compute(int eflag, int vflag)
       ti[0] += pump_torque[0] - ai * nxft[0];
       ti[1] += pump_torque[1] - ai * nxft[1];
       ti[2] += pump_torque[2] - ai * nxft[2];
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fpair[0];
-        f[j][1] -= fpair[1];
-        f[j][2] -= fpair[2];
-        torque[j][0] -= pump_torque[0] + aj * nxft[0];
-        torque[j][1] -= pump_torque[1] + aj * nxft[1];
-        torque[j][2] -= pump_torque[2] + aj * nxft[2];
+      if (NEWTON_PAIR || j < nlocal) {
+        f[j3] -= fpair[0];
+        f[j3 + 1] -= fpair[1];
+        f[j3 + 2] -= fpair[2];
+        torque[j3] -= pump_torque[0] + aj * nxft[0];
+        torque[j3 + 1] -= pump_torque[1] + aj * nxft[1];
+        torque[j3 + 2] -= pump_torque[2] + aj * nxft[2];
       }
 
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fpair[0], fpair[1], fpair[2],
-                               del[0], del[1], del[2]);
+      if (EVFLAG)
+        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fpair[0], fpair[1], fpair[2], del[0],
+                     del[1], del[2]);
 
-      if (observed) {
+      if (OBSERVED) {
         LubContactPairRecord record;
         record.i = i;
         record.j = j;
-        record.weight = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+        record.weight = (NEWTON_PAIR || j < nlocal) ? 1.0 : 0.5;
         record.h = h;
         record.vn = vn;
         record.flub_n = flub_n;
@@ -284,15 +321,13 @@ void PairLubContact::compute(int eflag, int vflag)
         for (auto observer : active_observers) observer->observe(record);
       }
     }
-    f[i][0] += fi[0];
-    f[i][1] += fi[1];
-    f[i][2] += fi[2];
-    torque[i][0] += ti[0];
-    torque[i][1] += ti[1];
-    torque[i][2] += ti[2];
+    f[3 * i] += fi[0];
+    f[3 * i + 1] += fi[1];
+    f[3 * i + 2] += fi[2];
+    torque[3 * i] += ti[0];
+    torque[3 * i + 1] += ti[1];
+    torque[3 * i + 2] += ti[2];
   }
-
-  if (vflag_fdotr) virial_fdotr_compute();
 }
 
 /* ---------------------------------------------------------------------- */

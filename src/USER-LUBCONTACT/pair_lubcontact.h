@@ -108,11 +108,13 @@ class PairLubContact : public Pair {
 
   // what the pair loop reads per type pair, in one contiguous row (refilled
   // each pass, since fix adapt may change the coefficients), with the
-  // resistance coefficients of the radii last seen: with one radius per type
-  // (the usual case) those are computed once
+  // resistance coefficients of the radii last seen (with one radius per type,
+  // the usual case, those are computed once) and the resistances they give
+  // at h_min, which every pair closer than h_min feels
   struct TypePair {
     double hmin, hmax, six_pi_eta, pi_eta, kn, kt, mu, krep;
     LubContact::ResistanceCoefficients resistance;
+    LubContact::Resistance at_hmin;
   };
   std::vector<TypePair> type_pairs;
 
@@ -123,6 +125,7 @@ class PairLubContact : public Pair {
   std::vector<class LubContactObserver *> observers;
   std::vector<class LubContactObserver *> active_observers;    // those that want this pass
 
+  template <int EVFLAG, int NEWTON_PAIR, int OBSERVED> void eval();
   void allocate();
   void set_coeff(int i, int j, const double *values);
   void read_parameter_file(const char *file, const char *name, double *values);

@@ -80,6 +80,11 @@ def loop_times(output):
     return [float(m) for m in re.findall(r"^Loop time of (\S+) on", output, re.M)]
 
 
+def pair_times(output):
+    """Pair time (seconds, average over ranks) of every run in a LAMMPS output, in order."""
+    return [float(m) for m in re.findall(r"^Pair\s*\|\s*\S+\s*\|\s*(\S+)", output, re.M)]
+
+
 def max_rss_kbytes(output):
     """Peak resident memory of a one-rank run (GNU time's %M), in kB; nan if not measured."""
     m = re.search(r"^LUBCONTACT_MAXRSS_KB (\d+)", output, re.M)

@@ -20,9 +20,23 @@ Loop time of 4.5 on 2 procs for 2000 steps with 200 atoms
 LUBCONTACT_MAXRSS_KB 51234
 """
 
+BREAKDOWN = """Loop time of 0.5 on 1 procs for 100 steps with 1000 atoms
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 0.39       | 0.41       | 0.43       |   0.0 | 81.13
+Neigh   | 0.0056     | 0.0056     | 0.0056     |   0.0 |  0.81
+Loop time of 7.0 on 2 procs for 2000 steps with 1000 atoms
+Pair    | 5.5        | 5.75       | 6.0        |   1.2 | 82.14
+"""
+
 
 def test_loop_times_in_order():
     assert lcbench.loop_times(OUTPUT) == [0.123, 4.5]
+
+
+def test_pair_times_are_the_averages_in_order():
+    assert lcbench.pair_times(BREAKDOWN) == [0.41, 5.75]
+    assert lcbench.pair_times(OUTPUT) == []
 
 
 def test_memory_is_the_largest_average():

@@ -1,0 +1,64 @@
+"""Two or more builds of the package side by side on the cost benchmark's deck.
+
+    /usr/bin/python3 bench/compare_builds.py BUILD_DIR [BUILD_DIR ...] [--N 1000]
+                                             [--phi 0.54] [--repeats 5] [--steps 2000]
+
+Each BUILD_DIR is a CMake build folder holding lmp_lubcontact (configure a
+second one from another checkout or with other flags). Their runs of the same
+developed state (steady shear, full model) interleave with runs of
+gran/hooke/history, and the medians of loop and pair time are printed with
+each build's ratio to gran/hooke/history. For the effect of a change to the
+pair loop; run it on a quiet machine (bench/run is not needed: nothing is
+written).
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lcbench  # noqa: E402
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("builds", nargs="+")
+    parser.add_argument("--N", type=int, default=1000)
+    parser.add_argument("--phi", type=float, default=0.54)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=2000)
+    args = parser.parse_args(argv)
+    launchers = [os.path.join(os.path.abspath(b), "lmp_lubcontact") for b in args.builds]
+    for exe in launchers:
+        if not os.access(exe, os.X_OK):
+            parser.error(f"no lmp_lubcontact in {os.path.dirname(exe)}")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = os.path.join(tmp, "state.data")
+        lcbench.develop_state(args.N, args.phi, data)
+        decks = {}
+        for model in ("lubcontact", "gran"):
+            decks[model] = os.path.join(tmp, f"{model}.lmp")
+            with open(decks[model], "w") as f:
+                f.write(lcbench.timing_deck(model, data, args.steps))
+        runs = [(exe, "lubcontact") for exe in launchers] + [(launchers[0], "gran")]
+        times = {run: [] for run in runs}
+        for _ in range(args.repeats):
+            for exe, model in runs:
+                out = subprocess.run([exe, "-in", decks[model], "-log", "none", "-echo", "none"],
+                                     cwd=tmp, env=lcbench.ENV, capture_output=True, text=True,
+                                     check=True).stdout
+                times[(exe, model)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
+    gran_loop = statistics.median(t for t, _ in times[(launchers[0], "gran")])
+    for (exe, model), values in times.items():
+        loop = statistics.median(t for t, _ in values)
+        pair = statistics.median(p for _, p in values)
+        label = "gran/hooke/history" if model == "gran" else os.path.dirname(exe)
+        ratio = "" if model == "gran" else f"  loop / gran {loop / gran_loop:.3f}"
+        print(f"{label:40s} loop {loop:.4f} s  pair {pair:.4f} s{ratio}")
+
+
+if __name__ == "__main__":
+    main()

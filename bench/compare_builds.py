@@ -15,7 +15,6 @@ written).
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 
@@ -38,18 +37,13 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "state.data")
         lcbench.develop_state(args.N, args.phi, data)
-        decks = {}
-        for model in ("lubcontact", "gran"):
-            decks[model] = os.path.join(tmp, f"{model}.lmp")
-            with open(decks[model], "w") as f:
-                f.write(lcbench.timing_deck(model, data, args.steps))
+        decks = {model: lcbench.timing_deck(model, data, args.steps)
+                 for model in ("lubcontact", "gran")}
         runs = [(exe, "lubcontact") for exe in launchers] + [(launchers[0], "gran")]
         times = {run: [] for run in runs}
         for _ in range(args.repeats):
             for exe, model in runs:
-                out = subprocess.run([exe, "-in", decks[model], "-log", "none", "-echo", "none"],
-                                     cwd=tmp, env=lcbench.ENV, capture_output=True, text=True,
-                                     check=True).stdout
+                out = lcbench.run_deck(decks[model], cwd=tmp, executable=exe)
                 times[(exe, model)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
     gran_loop = statistics.median(t for t, _ in times[(launchers[0], "gran")])
     for (exe, model), values in times.items():

@@ -48,15 +48,16 @@ class RunFailed(RuntimeError):
         self.output = output
 
 
-def run_deck(deck, ranks=1, cwd=None, variables=None, timeout=None):
-    """Run the deck text with lmp_lubcontact on `ranks` ranks; returns the screen output
-    (on one rank followed by the process's peak resident memory, see max_rss_kbytes).
+def run_deck(deck, ranks=1, cwd=None, variables=None, timeout=None, executable=None):
+    """Run the deck text with lmp_lubcontact (this build's, unless `executable` names
+    another) on `ranks` ranks; returns the screen output (on one rank followed by the
+    process's peak resident memory, see max_rss_kbytes).
     Raises RunFailed (with the output) when LAMMPS stops with an error."""
     cwd = cwd or HERE
     path = os.path.join(cwd, f".deck-{os.getpid()}-{time.monotonic_ns()}.lmp")
     with open(path, "w") as f:
         f.write(deck)
-    args = [launcher(), "-in", path, "-log", "none", "-nocite", "-echo", "none"]
+    args = [executable or launcher(), "-in", path, "-log", "none", "-nocite", "-echo", "none"]
     for key, value in (variables or {}).items():
         args += ["-var", key, str(value)]
     if ranks > 1:

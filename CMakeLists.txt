@@ -24,6 +24,16 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 
 set(LUBCONTACT_SRC_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/USER-LUBCONTACT)
 file(GLOB LUBCONTACT_SOURCES CONFIGURE_DEPENDS ${LUBCONTACT_SRC_DIR}/*.cpp)
+# The pair loop is also built for AVX2 + FMA, on x86-64; the pair style runs
+# that build when the CPU has both (pair_style lubcontact keyword kernel).
+set(LUBCONTACT_AVX2_SOURCE ${LUBCONTACT_SRC_DIR}/pair_lubcontact_avx2.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(LUBCONTACT_HAVE_AVX2 ON)
+  set_source_files_properties(${LUBCONTACT_AVX2_SOURCE} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+else()
+  set(LUBCONTACT_HAVE_AVX2 OFF)
+  list(REMOVE_ITEM LUBCONTACT_SOURCES ${LUBCONTACT_AVX2_SOURCE})
+endif()
 
 add_library(lubcontact SHARED ${LUBCONTACT_SOURCES})
 target_include_directories(lubcontact PUBLIC ${LUBCONTACT_SRC_DIR})
@@ -34,6 +44,12 @@ target_link_libraries(lubcontact PUBLIC ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(lubcontact PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # a square root or logarithm of the pair loop never needs to set errno
 target_compile_options(lubcontact PRIVATE -fno-math-errno)
+if(LUBCONTACT_HAVE_AVX2)
+  target_compile_definitions(lubcontact PRIVATE LUBCONTACT_HAVE_AVX2)
+endif()
+# no MPI C++ bindings (as LAMMPS builds): their inline functions would
+# otherwise also be compiled, for AVX2, into the AVX2 loop's object
+target_compile_definitions(lubcontact PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 target_link_libraries(lubcontact PRIVATE Eigen3::Eigen)
 
 add_executable(lmp_lubcontact src/launcher/main.cpp)

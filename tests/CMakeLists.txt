@@ -2,11 +2,33 @@
 # through the Python module (pytest), all run by ctest.
 find_package(GTest REQUIRED)
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+set(AVX2_UNIT_TEST_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_vec3_avx2.cpp)
+list(REMOVE_ITEM UNIT_TEST_SOURCES ${AVX2_UNIT_TEST_SOURCE})
 add_executable(lubcontact_unit_tests ${UNIT_TEST_SOURCES})
 target_include_directories(lubcontact_unit_tests PRIVATE ${LUBCONTACT_SRC_DIR})
 target_link_libraries(lubcontact_unit_tests PRIVATE GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(lubcontact_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+# The AVX2 3-vectors, in an executable of their own built for AVX2 (nothing
+# else in it may run on a CPU without), where this machine can run it.
+if(LUBCONTACT_HAVE_AVX2)
+  include(CheckCXXSourceRuns)
+  check_cxx_source_runs("int main() { return (__builtin_cpu_supports(\"avx2\") &&
+                         __builtin_cpu_supports(\"fma\")) ? 0 : 1; }" LUBCONTACT_CPU_RUNS_AVX2)
+  if(LUBCONTACT_CPU_RUNS_AVX2)
+    add_executable(lubcontact_unit_tests_avx2 ${AVX2_UNIT_TEST_SOURCE})
+    target_compile_options(lubcontact_unit_tests_avx2 PRIVATE -mavx2 -mfma)
+    target_include_directories(lubcontact_unit_tests_avx2 PRIVATE ${LUBCONTACT_SRC_DIR})
+    target_link_libraries(lubcontact_unit_tests_avx2 PRIVATE GTest::gtest_main)
+    gtest_discover_tests(lubcontact_unit_tests_avx2 TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+  endif()
+  # the AVX2 loop's object may define, besides its loop, only functions of the
+  # kernels' avx2 namespace: any other inline function compiled there for AVX2
+  # could be the copy the linker keeps for the generic code too
+  add_test(NAME build.avx2_object_symbols
+           COMMAND sh ${CMAKE_SOURCE_DIR}/tools/check-avx2-symbols "$<TARGET_OBJECTS:lubcontact>")
+endif()
 
 # Debian's python3 with python3-lammps, numpy and pytest (not the first python3 on PATH).
 set(LUBCONTACT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-lammps, numpy, pytest")

@@ -12,6 +12,17 @@
 #define LUBCONTACT_KERNELS_H
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+/* The functions below are compiled once per instruction set the package
+   builds its pair loop for (pair_lubcontact_avx2.cpp defines this as avx2);
+   the inline namespace gives each build its own symbols, so the linker never
+   hands AVX2 code to the generic loop.  The data types are shared.        */
+#ifndef LUBCONTACT_ISA
+#define LUBCONTACT_ISA generic
+#endif
 
 namespace LubContact {
 
@@ -19,6 +30,8 @@ enum class Lubrication : int { None = 0, Squeeze = 1, Full = 2 };
 enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
+
+inline namespace LUBCONTACT_ISA {
 
 /* ---- lubrication resistance series, written from one sphere's side ----
    (the forms of docs/pair_lubcontact.rst; pair_resistance() below is their
@@ -63,6 +76,8 @@ inline double pump_series_kim_karrila(double beta, double xi, double L)
       2.0 * (8.0 + 6.0 * beta + 33.0 * beta * beta) / (125.0 * b1 * b1) * xi * L;
 }
 
+}    // namespace LUBCONTACT_ISA
+
 /* Symmetrised resistances of one pair.  The O(ln) terms differ when written
    from sphere i's or sphere j's side, so each coefficient is the mean of the
    two sides; it is then the same whichever sphere a neighbour list calls i,
@@ -92,6 +107,82 @@ struct ResistanceCoefficients {
   double sh = 0.0, shh = 0.0;
   double pu1 = 0.0, pu1h = 0.0, pu2 = 0.0, pu2h = 0.0;
 };
+
+/* ---- 3-vectors ----
+   The pair loop is written once against this small interface; Vec3 is plain
+   doubles, and lubcontact_vec3_avx2.h gives the same operations on AVX2
+   registers.  V::load and store3 touch exactly three doubles.            */
+struct Vec3 {
+  double x, y, z;
+  static Vec3 load(const double *p) { return {p[0], p[1], p[2]}; }
+};
+
+// The generic forms below take 3-vector types (Vec3, Vec3Avx2), never arrays,
+// which go to their double[3] forms.
+template <class V> using IfVec3 = typename std::enable_if<std::is_class<V>::value, int>::type;
+
+inline namespace LUBCONTACT_ISA {
+
+inline void store3(double *p, const Vec3 &a)
+{
+  p[0] = a.x;
+  p[1] = a.y;
+  p[2] = a.z;
+}
+inline Vec3 operator+(const Vec3 &a, const Vec3 &b)
+{
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec3 operator-(const Vec3 &a, const Vec3 &b)
+{
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Vec3 operator*(double s, const Vec3 &a)
+{
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline double dot(const Vec3 &a, const Vec3 &b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+// no component is infinite or NaN
+inline bool all_finite(const Vec3 &a)
+{
+  return std::isfinite(a.x + a.y + a.z);
+}
+inline Vec3 cross(const Vec3 &a, const Vec3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/* Natural logarithm of a positive, normal, finite x, inlined into the pair
+   loop (a call to libm costs more than the arithmetic).  x = 2^e m with m in
+   [sqrt(1/2), sqrt(2)) taken from the bits, then ln m = 2 atanh(s) with
+   s = (m - 1)/(m + 1), |s| < 0.172, summed to s^21: within 3e-16 of the
+   exact value (the unit tests hold it to std::log).                       */
+inline double log_positive(double x)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  // e = exponent of x / sqrt(1/2), so that m = x 2^-e lands in [sqrt(1/2), sqrt(2))
+  const std::int64_t e =
+      static_cast<std::int64_t>(bits - UINT64_C(0x3fe6a09e667f3bcd)) >> 52;
+  const std::uint64_t mbits = bits - (static_cast<std::uint64_t>(e) << 52);
+  double m;
+  std::memcpy(&m, &mbits, sizeof m);
+  const double s = (m - 1.0) / (m + 1.0);
+  const double z = s * s;
+  const double series = 2.0 +
+      z * (2.0 / 3 +
+           z * (2.0 / 5 +
+                z * (2.0 / 7 +
+                     z * (2.0 / 9 +
+                          z * (2.0 / 11 +
+                               z * (2.0 / 13 +
+                                    z * (2.0 / 15 +
+                                         z * (2.0 / 17 + z * (2.0 / 19 + z * (2.0 / 21))))))))));
+  return static_cast<double>(e) * 0.69314718055994530942 + s * series;
+}
 
 inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form)
 {
@@ -142,14 +233,15 @@ inline bool coefficients_match(const ResistanceCoefficients &c, double ai, doubl
   return c.form == form && ((ai < aj) ? (c.a1 == ai && c.a2 == aj) : (c.a1 == aj && c.a2 == ai));
 }
 
-// The resistances at gap h_eff from the coefficients of the pair's radii.
-inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff,
+// The resistances at gap h_eff from the coefficients of the pair's radii
+// (h_inv = 1 / h_eff, which a caller may have from a division it shares).
+inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff, double h_inv,
                                       Lubrication level)
 {
   Resistance r;
   if (level == Lubrication::None) return r;
-  const double h = h_eff, h_inv = 1.0 / h_eff;
-  const double l_sum = c.log_p + 2.0 * std::log(h_inv);    // L_1 + L_2
+  const double h = h_eff;
+  const double l_sum = c.log_p - 2.0 * log_positive(h_eff);    // L_1 + L_2
   const double l1 = 0.5 * (l_sum + c.l_diff), l2 = 0.5 * (l_sum - c.l_diff);
   r.squeeze = c.sq * h_inv + c.sq1 * l1 + c.sq2 * l2 + c.sqh * h * l_sum;
   if (level == Lubrication::Squeeze) return r;
@@ -158,15 +250,21 @@ inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_
   return r;
 }
 
+inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff,
+                                      Lubrication level)
+{
+  return evaluate_resistance(c, h_eff, 1.0 / h_eff, level);
+}
+
 inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubrication level,
                                   PumpForm form)
 {
   return evaluate_resistance(resistance_coefficients(ai, aj, form), h_eff, level);
 }
 
-/* ---- small vector helpers ----
-   Components are written out rather than looped over, so that no loop stands
-   between the compiler and keeping the pair loop's small arrays in registers. */
+/* ---- kinematics and frictional contact ----
+   Each is written once for any 3-vector type V (Vec3, or the AVX2 one),
+   with a double[3] form for single() and the tests.                       */
 
 inline double dot3(const double a[3], const double b[3])
 {
@@ -175,78 +273,87 @@ inline double dot3(const double a[3], const double b[3])
 
 inline void cross3(const double a[3], const double b[3], double c[3])
 {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
+  store3(c, cross(Vec3::load(a), Vec3::load(b)));
 }
 
 /* Tangential relative velocity of the two surfaces at the gap (i relative
    to j), n the unit vector from j to i:
      dv_t = (I - nn)(v_i - v_j) - (a_i w_i + a_j w_j) x n
    A pair rotating rigidly with rate W has dv_t = h W x n, i.e. O(h).       */
+template <class V, IfVec3<V> = 0>
+inline V surface_tangential_velocity(const V &vr, const V &n, const V &wi, const V &wj, double ai,
+                                     double aj)
+{
+  return vr - dot(vr, n) * n - cross(ai * wi + aj * wj, n);
+}
+
 inline void surface_tangential_velocity(const double vr[3], const double n[3],
                                         const double wi[3], const double wj[3], double ai,
                                         double aj, double dvt[3])
 {
-  const double vn = dot3(vr, n);
-  const double wsum[3] = {ai * wi[0] + aj * wj[0], ai * wi[1] + aj * wj[1],
-                          ai * wi[2] + aj * wj[2]};
-  double wxn[3];
-  cross3(wsum, n, wxn);
-  dvt[0] = vr[0] - vn * n[0] - wxn[0];
-  dvt[1] = vr[1] - vn * n[1] - wxn[1];
-  dvt[2] = vr[2] - vn * n[2] - wxn[2];
+  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n), Vec3::load(wi), Vec3::load(wj), ai, aj));
 }
-
-/* ---- frictional contact (linear springs, Coulomb cap) ---- */
 
 // Keep the history in the current tangent plane without changing its length.
 // The plane turns little per step, so the length-restoring factor
 // sqrt(|u|^2 / (|u|^2 - (u.n)^2)) is nearly always taken from its series
 // (error below 1e-15 when x = (u.n)^2/|u|^2 < 1e-5), saving a sqrt and a
 // division on the common path.
-inline void rotate_history_into_plane(double u[3], const double n[3])
+template <class V, IfVec3<V> = 0> inline void rotate_history_into_plane(V &u, const V &n)
 {
-  const double before = dot3(u, u);
+  const double before = dot(u, u);
   if (before == 0.0) return;
-  const double un = dot3(u, n);
-  u[0] -= un * n[0];
-  u[1] -= un * n[1];
-  u[2] -= un * n[2];
+  const double un = dot(u, n);
+  u = u - un * n;
   const double x = un * un / before;
   if (x >= 1.0) return;    // u was along n: nothing of it lies in the plane
   const double scale = (x < 1e-5) ? 1.0 + x * (0.5 + 0.375 * x) : std::sqrt(1.0 / (1.0 - x));
-  u[0] *= scale;
-  u[1] *= scale;
-  u[2] *= scale;
+  u = scale * u;
+}
+
+inline void rotate_history_into_plane(double u[3], const double n[3])
+{
+  Vec3 w = Vec3::load(u);
+  rotate_history_into_plane(w, Vec3::load(n));
+  store3(u, w);
 }
 
 /* Tangential spring F_t = -k_t u, capped at mu |F_n|.  When the cap binds
    the pair slides and u is rescaled so that -k_t u equals the capped force.
    Returns true while sliding.                                              */
-inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3],
-                                     double ft[3])
+template <class V, IfVec3<V> = 0>
+inline bool tangential_contact_force(double kt, double mu, double fn_mag, V &u, V &ft)
 {
-  ft[0] = -kt * u[0];
-  ft[1] = -kt * u[1];
-  ft[2] = -kt * u[2];
-  const double ft_sq = dot3(ft, ft);
+  ft = (-kt) * u;
+  const double ft_sq = dot(ft, ft);
   const double cap = mu * fn_mag;
   if (ft_sq <= cap * cap) return false;    // sticking: no sqrt needed
   const double scale = cap / std::sqrt(ft_sq);
-  ft[0] *= scale;
-  ft[1] *= scale;
-  ft[2] *= scale;
-  u[0] *= scale;
-  u[1] *= scale;
-  u[2] *= scale;
+  ft = scale * ft;
+  u = scale * u;
   return true;
 }
 
+inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3],
+                                     double ft[3])
+{
+  Vec3 w = Vec3::load(u), f;
+  const bool sliding = tangential_contact_force(kt, mu, fn_mag, w, f);
+  store3(u, w);
+  store3(ft, f);
+  return sliding;
+}
+
 // Elastic energy stored in the two springs of one contact.
+template <class V, IfVec3<V> = 0>
+inline double contact_energy(double kn, double kt, double delta, const V &u)
+{
+  return 0.5 * kn * delta * delta + 0.5 * kt * dot(u, u);
+}
+
 inline double contact_energy(double kn, double kt, double delta, const double u[3])
 {
-  return 0.5 * kn * delta * delta + 0.5 * kt * dot3(u, u);
+  return contact_energy(kn, kt, delta, Vec3::load(u));
 }
 
 /* ---- short-range repulsion (Fredrickson-type brush) ---- */
@@ -271,6 +378,7 @@ inline double critical_timestep(double mass, double stiffness, double damping)
   return 2.0 / (omega * (std::sqrt(1.0 + zeta * zeta) + zeta));
 }
 
+}    // namespace LUBCONTACT_ISA
 }    // namespace LubContact
 
 #endif

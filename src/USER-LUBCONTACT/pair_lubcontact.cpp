@@ -6,6 +6,7 @@
 
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
+#include "pair_lubcontact_loop.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -55,6 +56,8 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   pump_form = static_cast<int>(LubContact::PumpForm::Seed);
   overlap_limit = 0.1;
   estimate_flag = 1;
+  kernel = KERNEL_AUTO;
+  use_avx2 = kernel_reported = false;
   last_estimate = last_estimate_dt = -1.0;
 
   eta = hmin = hmax = kn = kt = mu = krep = nullptr;
@@ -123,211 +126,22 @@ void PairLubContact::compute(int eflag, int vflag)
       tp.kt = kt[it][jt];
       tp.mu = mu[it][jt];
       tp.krep = krep[it][jt];
+      // coefficients cached for another pump form (pair_style given again) are stale
+      if (tp.resistance.form != static_cast<LubContact::PumpForm>(pump_form))
+        tp.seen_ai = tp.seen_aj = -1.0;
       tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
     }
 
-  // one instance of the loop per combination, so that each carries only the
-  // branches it needs (the way LAMMPS's OPT styles do it)
   if (list->inum > 0) {
-    const bool observed = !active_observers.empty();
-    if (evflag) {
-      if (force->newton_pair) {
-        if (observed) eval<1, 1, 1>(); else eval<1, 1, 0>();
-      } else {
-        if (observed) eval<1, 0, 1>(); else eval<1, 0, 0>();
-      }
-    } else {
-      if (force->newton_pair) {
-        if (observed) eval<0, 1, 1>(); else eval<0, 1, 0>();
-      } else {
-        if (observed) eval<0, 0, 1>(); else eval<0, 0, 0>();
-      }
-    }
+#ifdef LUBCONTACT_HAVE_AVX2
+    if (use_avx2)
+      eval_avx2();
+    else
+#endif
+      eval_instance<LubContact::Vec3>();
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
-}
-
-/* ---------------------------------------------------------------------- */
-
-template <int EVFLAG, int NEWTON_PAIR, int OBSERVED> void PairLubContact::eval()
-{
-  using namespace LubContact;
-
-  // no history increments while LAMMPS sets up a run (forces are then
-  // recomputed at the same positions)
-  const bool update_history = (update->setupflag == 0);
-  // per-atom arrays read as flat rows of 3 (LAMMPS allocates them contiguous),
-  // which spares a pointer load per array and neighbour
-  const double *const x = atom->x[0];
-  const double *const v = atom->v[0];
-  const double *const omega = atom->omega[0];
-  double *const f = atom->f[0];
-  double *const torque = atom->torque[0];
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int nlocal = atom->nlocal;
-  const auto level = static_cast<Lubrication>(lubrication_level);
-  const auto form = static_cast<PumpForm>(pump_form);
-  const int ntypes1 = atom->ntypes + 1;
-
-  int **firsttouch = fix_history->firstflag;
-  double **firsthistory = fix_history->firstvalue;
-
-  const int inum = list->inum;
-  const int *const ilist = list->ilist;
-  const int *const numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    const double ai = radius[i];
-    const double xi[3] = {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    const double vi[3] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-    const double wi[3] = {omega[3 * i], omega[3 * i + 1], omega[3 * i + 2]};
-    double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};    // summed, stored once
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    int *const touch = firsttouch[i];
-    double *const allhistory = firsthistory[i];
-    TypePair *const type_row = &type_pairs[itype * ntypes1];
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int j3 = 3 * j;
-      TypePair &tp = type_row[type[j]];
-      const double aj = radius[j];
-      double *const history = &allhistory[SIZE_HISTORY * jj];
-
-      const double del[3] = {xi[0] - x[j3], xi[1] - x[j3 + 1], xi[2] - x[j3 + 2]};
-      const double rsq = dot3(del, del);
-      const double radsum = ai + aj;
-      const double hcut = tp.hmax;
-      if (rsq >= (radsum + hcut) * (radsum + hcut)) {
-        touch[jj] = 0;
-        history[0] = history[1] = history[2] = 0.0;
-        continue;
-      }
-
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double h = r - radsum;
-      const double h_eff = (h > tp.hmin) ? h : tp.hmin;
-      const double n[3] = {del[0] * rinv, del[1] * rinv, del[2] * rinv};
-      const double vr[3] = {vi[0] - v[j3], vi[1] - v[j3 + 1], vi[2] - v[j3 + 2]};
-      const double wj[3] = {omega[j3], omega[j3 + 1], omega[j3 + 2]};
-      const double vn = dot3(vr, n);    // dh/dt
-      double dvt[3];
-      surface_tangential_velocity(vr, n, wi, wj, ai, aj, dvt);
-
-      // lubrication: squeeze along n, shear on the surface velocity, pump torque
-      if (!coefficients_match(tp.resistance, ai, aj, form)) {
-        tp.resistance = resistance_coefficients(ai, aj, form);
-        tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
-      }
-      // below h_min (every contact) the resistances are those at h_min
-      const Resistance res =
-          (h > tp.hmin) ? evaluate_resistance(tp.resistance, h_eff, level) : tp.at_hmin;
-      const double flub_n = -tp.six_pi_eta * res.squeeze * vn;    // along n
-      const double shear_coeff = -tp.six_pi_eta * res.shear;
-      const double flub_t[3] = {shear_coeff * dvt[0], shear_coeff * dvt[1], shear_coeff * dvt[2]};
-
-      // contact: linear springs, Coulomb cap, history in the tangent plane
-      double fc_n = 0.0, evdwl = 0.0;
-      double fc_t[3] = {0.0, 0.0, 0.0};
-      if (h < 0.0) {
-        const double delta = -h;
-        if (delta > overlap_limit * 2.0 * (ai < aj ? ai : aj)) unstable("overlap", i, j, h);
-        fc_n = tp.kn * delta;
-        touch[jj] = 1;
-        double u[3] = {history[0], history[1], history[2]};
-        if (update_history) {
-          rotate_history_into_plane(u, n);
-          u[0] += dvt[0] * dt;
-          u[1] += dvt[1] * dt;
-          u[2] += dvt[2] * dt;
-        }
-        tangential_contact_force(tp.kt, tp.mu, fc_n, u, fc_t);
-        history[0] = u[0];
-        history[1] = u[1];
-        history[2] = u[2];
-        if (EVFLAG && eflag_either) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
-      } else {
-        touch[jj] = 0;
-        history[0] = history[1] = history[2] = 0.0;
-      }
-
-      // repulsion, regularised like the lubrication
-      const double frep = (tp.krep > 0.0) ? repulsion_force(tp.krep, h_eff) : 0.0;
-
-      const double fnormal = flub_n + fc_n + frep;
-      const double ftan[3] = {flub_t[0] + fc_t[0], flub_t[1] + fc_t[1], flub_t[2] + fc_t[2]};
-      const double fpair[3] = {fnormal * n[0] + ftan[0], fnormal * n[1] + ftan[1],
-                               fnormal * n[2] + ftan[2]};
-      if (!std::isfinite(fpair[0] + fpair[1] + fpair[2])) unstable("non-finite force", i, j, h);
-
-      // torques: lever arm of the tangential forces, plus the pump couple
-      double nxft[3];
-      cross3(n, ftan, nxft);
-      double pump_torque[3] = {0.0, 0.0, 0.0};
-      if (res.pump > 0.0) {
-        const double dw[3] = {wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]};
-        const double dwn = dot3(dw, n);
-        const double pi_eta_pump = tp.pi_eta * res.pump;
-        pump_torque[0] = -pi_eta_pump * (dw[0] - dwn * n[0]);
-        pump_torque[1] = -pi_eta_pump * (dw[1] - dwn * n[1]);
-        pump_torque[2] = -pi_eta_pump * (dw[2] - dwn * n[2]);
-      }
-
-      fi[0] += fpair[0];
-      fi[1] += fpair[1];
-      fi[2] += fpair[2];
-      ti[0] += pump_torque[0] - ai * nxft[0];
-      ti[1] += pump_torque[1] - ai * nxft[1];
-      ti[2] += pump_torque[2] - ai * nxft[2];
-      if (NEWTON_PAIR || j < nlocal) {
-        f[j3] -= fpair[0];
-        f[j3 + 1] -= fpair[1];
-        f[j3 + 2] -= fpair[2];
-        torque[j3] -= pump_torque[0] + aj * nxft[0];
-        torque[j3 + 1] -= pump_torque[1] + aj * nxft[1];
-        torque[j3 + 2] -= pump_torque[2] + aj * nxft[2];
-      }
-
-      if (EVFLAG)
-        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fpair[0], fpair[1], fpair[2], del[0],
-                     del[1], del[2]);
-
-      if (OBSERVED) {
-        LubContactPairRecord record;
-        record.i = i;
-        record.j = j;
-        record.weight = (NEWTON_PAIR || j < nlocal) ? 1.0 : 0.5;
-        record.h = h;
-        record.vn = vn;
-        record.flub_n = flub_n;
-        record.fc_n = fc_n;
-        record.frep = frep;
-        record.contact = (h < 0.0);
-        record.below_hmin = (h < tp.hmin);
-        for (int k = 0; k < 3; k++) {
-          record.del[k] = del[k];
-          record.n[k] = n[k];
-          record.dvt[k] = dvt[k];
-          record.flub_t[k] = flub_t[k];
-          record.fc_t[k] = fc_t[k];
-        }
-        for (auto observer : active_observers) observer->observe(record);
-      }
-    }
-    f[3 * i] += fi[0];
-    f[3 * i + 1] += fi[1];
-    f[3 * i + 2] += fi[2];
-    torque[3 * i] += ti[0];
-    torque[3 * i + 1] += ti[1];
-    torque[3 * i + 2] += ti[2];
-  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -400,6 +214,16 @@ void PairLubContact::settings(int narg, char **arg)
         error->all(FLERR,
                    "pair_style lubcontact: overlap_limit must be a fraction of the diameter in "
                    "(0, 1], not {}", value);
+    } else if (key == "kernel") {
+      if (value == "auto")
+        kernel = KERNEL_AUTO;
+      else if (value == "generic")
+        kernel = KERNEL_GENERIC;
+      else if (value == "avx2")
+        kernel = KERNEL_AVX2;
+      else
+        error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic or avx2, not {}",
+                   value);
     } else if (key == "estimate") {
       if (value != "yes" && value != "no")
         error->all(FLERR, "pair_style lubcontact: estimate must be yes or no, not {}", value);
@@ -407,7 +231,7 @@ void PairLubContact::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, "
-                 "overlap_limit or estimate)", key);
+                 "overlap_limit, kernel or estimate)", key);
     }
     iarg += 2;
   }
@@ -516,6 +340,17 @@ void PairLubContact::init_style()
 
   dt = update->dt;
 
+  if (kernel == KERNEL_AVX2 && !cpu_has_avx2())
+    error->all(FLERR,
+               "pair_style lubcontact: kernel avx2 needs a build for x86-64 running on a CPU "
+               "with AVX2 and FMA, and this is not one (use kernel auto or generic)");
+  const bool avx2 = (kernel == KERNEL_AVX2) || (kernel == KERNEL_AUTO && cpu_has_avx2());
+  if (comm->me == 0 && (avx2 != use_avx2 || !kernel_reported))
+    utils::logmesg(lmp, "pair lubcontact: force loop built for {}\n",
+                   avx2 ? "AVX2 and FMA (kernel avx2)" : "any CPU (kernel generic)");
+  use_avx2 = avx2;
+  kernel_reported = true;
+
   if (fix_history == nullptr) {
     const std::string cmd = history_id + " all NEIGH_HISTORY " + std::to_string(SIZE_HISTORY);
     fix_history = (FixNeighHistory *) modify->replace_fix(history_id + "_DUMMY", cmd, 1);
@@ -530,6 +365,16 @@ void PairLubContact::init_style()
     local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
+}
+
+// Whether this build has the AVX2 loop and the CPU can run it.
+bool PairLubContact::cpu_has_avx2()
+{
+#if defined(LUBCONTACT_HAVE_AVX2)
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
 }
 
 /* The timestep estimate needs the mixed coefficients, which init_one() sets

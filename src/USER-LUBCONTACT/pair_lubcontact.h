@@ -93,6 +93,7 @@ class PairLubContact : public Pair {
   class FixNeighHistory *history_fix() const { return fix_history; }
 
   static constexpr int SIZE_HISTORY = 3;
+  enum Kernel { KERNEL_AUTO = 0, KERNEL_GENERIC, KERNEL_AVX2 };
 
  protected:
   // settings
@@ -101,6 +102,9 @@ class PairLubContact : public Pair {
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last
+  int kernel;               // Kernel: which build of the force loop to run
+  bool use_avx2;            // resolved at init_style
+  bool kernel_reported;     // the log has said which loop runs
 
   // per type pair coefficients
   double **eta, **hmin, **hmax, **kn, **kt, **mu, **krep;
@@ -108,11 +112,12 @@ class PairLubContact : public Pair {
 
   // what the pair loop reads per type pair, in one contiguous row (refilled
   // each pass, since fix adapt may change the coefficients), with the
-  // resistance coefficients of the radii last seen (with one radius per type,
-  // the usual case, those are computed once) and the resistances they give
-  // at h_min, which every pair closer than h_min feels
+  // resistance coefficients of the radii last seen as (i, j) (with one radius
+  // per type, the usual case, those are computed once) and the resistances
+  // they give at h_min, which every pair closer than h_min feels
   struct TypePair {
     double hmin, hmax, six_pi_eta, pi_eta, kn, kt, mu, krep;
+    double seen_ai, seen_aj;
     LubContact::ResistanceCoefficients resistance;
     LubContact::Resistance at_hmin;
   };
@@ -125,7 +130,11 @@ class PairLubContact : public Pair {
   std::vector<class LubContactObserver *> observers;
   std::vector<class LubContactObserver *> active_observers;    // those that want this pass
 
-  template <int EVFLAG, int NEWTON_PAIR, int OBSERVED> void eval();
+  // the force loop (pair_lubcontact_loop.h), for a 3-vector type V
+  template <class V> void eval_instance();
+  template <class V, int EVFLAG, int NEWTON_PAIR, int OBSERVED> void eval();
+  void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
+  static bool cpu_has_avx2();
   void allocate();
   void set_coeff(int i, int j, const double *values);
   void read_parameter_file(const char *file, const char *name, double *values);

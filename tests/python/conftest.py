@@ -219,7 +219,7 @@ write_data      {data_path} nocoeff
 
 
 def shear_commands(data_path, L, gdot=0.1, newton="on", every=1, check="yes", dt=0.001,
-                   read=True, params="base"):
+                   read=True, params="base", kernel=None):
     """Settings of a sheared run of a packing: Lees-Edwards via fix deform,
     an affine start, fix nve/sphere, pressure (virial) on every thermo line.
     read=False gives only what a restart file does not restore."""
@@ -228,7 +228,7 @@ def shear_commands(data_path, L, gdot=0.1, newton="on", every=1, check="yes", dt
         cmds += ["units lj", "atom_style sphere", "boundary p p p", f"newton {newton}",
                  f"read_data {data_path}",
                  f"velocity all ramp vx 0.0 {gdot * L!r} y 0.0 {L!r} sum no units box",
-                 "pair_style lubcontact",
+                 "pair_style lubcontact" + (f" kernel {kernel}" if kernel else ""),
                  f"pair_coeff * * {os.path.join(POTENTIALS, 'ness_sun.lubcontact')} {params}"]
     cmds += [
         "comm_modify vel yes",

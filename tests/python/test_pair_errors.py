@@ -41,7 +41,7 @@ def check(message, *needles):
 def test_unknown_keyword(tmp_path):
     check(error_of(tmp_path, pair_style="pair_style lubcontact squish yes"),
           "pair_style lubcontact", "unknown keyword squish",
-          "expected lubrication, pump, overlap_limit or estimate")
+          "expected lubrication, pump, overlap_limit, kernel or estimate")
 
 
 def test_keyword_without_value(tmp_path):
@@ -68,6 +68,11 @@ def test_overlap_limit_out_of_range(tmp_path, value):
 def test_overlap_limit_not_a_number(tmp_path):
     check(error_of(tmp_path, pair_style="pair_style lubcontact overlap_limit lots"),
           "floating point", "'lots'")
+
+
+def test_bad_kernel_value(tmp_path):
+    check(error_of(tmp_path, pair_style="pair_style lubcontact kernel sse"),
+          "kernel must be auto, generic or avx2", "not sse")
 
 
 def test_bad_estimate_value(tmp_path):

@@ -92,6 +92,25 @@ def test_newton_pair_off_gives_the_same_forces(packing, reference_run):
     assert_same(sheared(packing, newton="off"), reference_run)
 
 
+def cpu_has_avx2():
+    with open("/proc/cpuinfo") as f:
+        flags = next((line.split() for line in f if line.startswith("flags")), [])
+    return "avx2" in flags and "fma" in flags
+
+
+def test_generic_and_avx2_loops_give_the_same_forces(packing, reference_run):
+    # the reference runs kernel auto: the AVX2 loop wherever the CPU has it
+    assert_same(sheared(packing, kernel="generic"), reference_run)
+
+
+def test_kernel_auto_picks_the_avx2_loop_when_the_cpu_has_it(packing, tmp_path):
+    rc, screen, _ = run_deck(shear_commands(*packing) + ["run 0"], tmp_path)
+    assert rc == 0, screen[-1500:]
+    want = "(kernel avx2)" if cpu_has_avx2() else "(kernel generic)"
+    assert "pair lubcontact: force loop built for" in screen, screen[-1500:]
+    assert want in screen, screen[-1500:]
+
+
 @pytest.mark.parametrize("every,check", [(10, "yes"), (1, "no")])
 def test_neighbour_rebuild_schedule_does_not_matter(packing, reference_run, every, check):
     # every 1 check no rebuilds the list on every step, the harshest test of

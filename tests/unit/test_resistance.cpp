@@ -338,3 +338,26 @@ TEST(PairResistance, PositiveAndDecreasingWithGap)
     }
   }
 }
+
+/* ------------------------------------------------------------------------ */
+/* the pair loop's own logarithm                                              */
+
+// log_positive against std::log over the whole range of normal doubles, and
+// densely over the gaps the resistances see (h_min .. h_max, in any units)
+TEST(LogPositive, AgreesWithStdLog)
+{
+  std::vector<double> xs;
+  for (double x = 1e-300; x < 1e300; x *= 1.37) xs.push_back(x);
+  for (double x = 1e-8; x < 10.0; x *= 1.0001) xs.push_back(x);
+  for (double x : {1.0, 2.0, 0.5, std::sqrt(2.0), std::sqrt(0.5), 0.7071067811865476,
+                   1.4142135623730951, 4.9406564584124654e-300})
+    xs.push_back(x);
+  double worst = 0.0;
+  for (double x : xs) {
+    const double want = std::log(x);
+    const double err = std::fabs(log_positive(x) - want) / std::max(1.0, std::fabs(want));
+    worst = std::max(worst, err);
+  }
+  EXPECT_LT(worst, 4e-16);
+  EXPECT_EQ(log_positive(1.0), 0.0);
+}

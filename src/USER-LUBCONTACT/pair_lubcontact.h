@@ -132,7 +132,7 @@ class PairLubContact : public Pair {
 
   // the force loop (pair_lubcontact_loop.h), for a 3-vector type V
   template <class V> void eval_instance();
-  template <class V, int EVFLAG, int NEWTON_PAIR, int OBSERVED> void eval();
+  template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void eval();
   void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
   static bool cpu_has_avx2();
   void allocate();

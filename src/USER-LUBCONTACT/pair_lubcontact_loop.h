@@ -23,26 +23,30 @@
 namespace LAMMPS_NS {
 
 // one instance of the loop per combination, so that each carries only the
-// branches it needs (the way LAMMPS's OPT styles do it)
+// branches it needs (the way LAMMPS's OPT styles do it): TALLY for the rare
+// passes that tally energy and virial or feed observers, REPULSION when some
+// type pair has k_rep > 0
 template <class V> void PairLubContact::eval_instance()
 {
-  const bool observed = !active_observers.empty();
-  if (evflag) {
+  const bool tally = evflag || !active_observers.empty();
+  bool repulsion = false;
+  for (const TypePair &tp : type_pairs) repulsion = repulsion || tp.krep > 0.0;
+  if (tally) {
     if (force->newton_pair) {
-      if (observed) eval<V, 1, 1, 1>(); else eval<V, 1, 1, 0>();
+      if (repulsion) eval<V, 1, 1, 1>(); else eval<V, 1, 1, 0>();
     } else {
-      if (observed) eval<V, 1, 0, 1>(); else eval<V, 1, 0, 0>();
+      if (repulsion) eval<V, 1, 0, 1>(); else eval<V, 1, 0, 0>();
     }
   } else {
     if (force->newton_pair) {
-      if (observed) eval<V, 0, 1, 1>(); else eval<V, 0, 1, 0>();
+      if (repulsion) eval<V, 0, 1, 1>(); else eval<V, 0, 1, 0>();
     } else {
-      if (observed) eval<V, 0, 0, 1>(); else eval<V, 0, 0, 0>();
+      if (repulsion) eval<V, 0, 0, 1>(); else eval<V, 0, 0, 0>();
     }
   }
 }
 
-template <class V, int EVFLAG, int NEWTON_PAIR, int OBSERVED> void PairLubContact::eval()
+template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContact::eval()
 {
   using namespace LubContact;
 
@@ -140,14 +144,15 @@ template <class V, int EVFLAG, int NEWTON_PAIR, int OBSERVED> void PairLubContac
         }
         tangential_contact_force(tp.kt, tp.mu, fc_n, u, fc_t);
         store3(history, u);
-        if (EVFLAG && eflag_either) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
+        if (TALLY && eflag_either) evdwl = contact_energy(tp.kn, tp.kt, delta, u);
       } else {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;
       }
 
       // repulsion, regularised like the lubrication
-      const double frep = (tp.krep > 0.0) ? repulsion_force(tp.krep, h_eff) : 0.0;
+      const double frep =
+          (REPULSION && tp.krep > 0.0) ? repulsion_force(tp.krep, h_eff) : 0.0;
 
       const V ftan = flub_t + fc_t;
       const V fpair = (flub_n + fc_n + frep) * n + ftan;
@@ -168,15 +173,15 @@ template <class V, int EVFLAG, int NEWTON_PAIR, int OBSERVED> void PairLubContac
         store3(&torque[j3], V::load(&torque[j3]) - (pump_torque + aj * nxft));
       }
 
-      if (EVFLAG || OBSERVED) {
+      if (TALLY) {
         double fpair3[3];
         store3(fpair3, fpair);
         double del3[3];
         store3(del3, del);
-        if (EVFLAG)
+        if (evflag)
           ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fpair3[0], fpair3[1], fpair3[2],
                        del3[0], del3[1], del3[2]);
-        if (OBSERVED) {
+        if (!active_observers.empty()) {
           LubContactPairRecord record;
           record.i = i;
           record.j = j;

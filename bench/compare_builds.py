@@ -2,14 +2,16 @@
 
     /usr/bin/python3 bench/compare_builds.py BUILD_DIR [BUILD_DIR ...] [--N 1000]
                                              [--phi 0.54] [--repeats 5] [--steps 2000]
+                                             [--kernels auto generic avx2]
 
 Each BUILD_DIR is a CMake build folder holding lmp_lubcontact (configure a
 second one from another checkout or with other flags). Their runs of the same
 developed state (steady shear, full model) interleave with runs of
 gran/hooke/history, and the medians of loop and pair time are printed with
-each build's ratio to gran/hooke/history. For the effect of a change to the
-pair loop; run it on a quiet machine (bench/run is not needed: nothing is
-written).
+each build's ratio to gran/hooke/history. With --kernels generic avx2 each
+build runs once per value of pair_style lubcontact's kernel keyword (every
+build must know that keyword). For the effect of a change to the pair loop;
+run it on a quiet machine (bench/run is not needed: nothing is written).
 """
 
 import argparse
@@ -29,6 +31,8 @@ def main(argv=None):
     parser.add_argument("--phi", type=float, default=0.54)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--kernels", nargs="+", default=[None],
+                        help="values of pair_style lubcontact's kernel keyword to run each build with")
     args = parser.parse_args(argv)
     launchers = [os.path.join(os.path.abspath(b), "lmp_lubcontact") for b in args.builds]
     for exe in launchers:
@@ -37,21 +41,29 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "state.data")
         lcbench.develop_state(args.N, args.phi, data)
-        decks = {model: lcbench.timing_deck(model, data, args.steps)
-                 for model in ("lubcontact", "gran")}
-        runs = [(exe, "lubcontact") for exe in launchers] + [(launchers[0], "gran")]
+        lubcontact = lcbench.timing_deck("lubcontact", data, args.steps)
+        decks = {kernel: lubcontact.replace("pair_style lubcontact\n",
+                                            f"pair_style lubcontact kernel {kernel}\n")
+                 for kernel in args.kernels if kernel}
+        decks[None] = lubcontact
+        decks["gran"] = lcbench.timing_deck("gran", data, args.steps)
+        runs = [(exe, kernel) for exe in launchers for kernel in args.kernels]
+        runs.append((launchers[0], "gran"))
         times = {run: [] for run in runs}
         for _ in range(args.repeats):
-            for exe, model in runs:
-                out = lcbench.run_deck(decks[model], cwd=tmp, executable=exe)
-                times[(exe, model)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
+            for exe, deck in runs:
+                out = lcbench.run_deck(decks[deck], cwd=tmp, executable=exe)
+                times[(exe, deck)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
     gran_loop = statistics.median(t for t, _ in times[(launchers[0], "gran")])
-    for (exe, model), values in times.items():
+    for (exe, deck), values in times.items():
         loop = statistics.median(t for t, _ in values)
         pair = statistics.median(p for _, p in values)
-        label = "gran/hooke/history" if model == "gran" else os.path.dirname(exe)
-        ratio = "" if model == "gran" else f"  loop / gran {loop / gran_loop:.3f}"
-        print(f"{label:40s} loop {loop:.4f} s  pair {pair:.4f} s{ratio}")
+        if deck == "gran":
+            label, ratio = "gran/hooke/history", ""
+        else:
+            label = os.path.dirname(exe) + (f" kernel {deck}" if deck else "")
+            ratio = f"  loop / gran {loop / gran_loop:.3f}"
+        print(f"{label:50s} loop {loop:.4f} s  pair {pair:.4f} s{ratio}")
 
 
 if __name__ == "__main__":

@@ -158,8 +158,8 @@ inline Vec3 cross(const Vec3 &a, const Vec3 &b)
 /* Natural logarithm of a positive, normal, finite x, inlined into the pair
    loop (a call to libm costs more than the arithmetic).  x = 2^e m with m in
    [sqrt(1/2), sqrt(2)) taken from the bits, then ln m = 2 atanh(s) with
-   s = (m - 1)/(m + 1), |s| < 0.172, summed to s^21: within 3e-16 of the
-   exact value (the unit tests hold it to std::log).                       */
+   s = (m - 1)/(m + 1), |s| < 0.172, summed to s^21: within 4e-16 (relative,
+   or absolute below 1) of std::log, as the unit tests check.              */
 inline double log_positive(double x)
 {
   std::uint64_t bits;
@@ -227,12 +227,6 @@ inline ResistanceCoefficients resistance_coefficients(double ai, double aj, Pump
   return c;
 }
 
-inline bool coefficients_match(const ResistanceCoefficients &c, double ai, double aj,
-                               PumpForm form)
-{
-  return c.form == form && ((ai < aj) ? (c.a1 == ai && c.a2 == aj) : (c.a1 == aj && c.a2 == ai));
-}
-
 // The resistances at gap h_eff from the coefficients of the pair's radii
 // (h_inv = 1 / h_eff, which a caller may have from a division it shares).
 inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff, double h_inv,
@@ -291,7 +285,8 @@ inline void surface_tangential_velocity(const double vr[3], const double n[3],
                                         const double wi[3], const double wj[3], double ai,
                                         double aj, double dvt[3])
 {
-  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n), Vec3::load(wi), Vec3::load(wj), ai, aj));
+  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n), Vec3::load(wi),
+                                         Vec3::load(wj), ai, aj));
 }
 
 // Keep the history in the current tangent plane without changing its length.

@@ -344,7 +344,8 @@ void PairLubContact::init_style()
     error->all(FLERR,
                "pair_style lubcontact: kernel avx2 needs a build for x86-64 running on a CPU "
                "with AVX2 and FMA, and this is not one (use kernel auto or generic)");
-  const bool avx2 = (kernel == KERNEL_AVX2) || (kernel == KERNEL_AUTO && cpu_has_avx2());
+  // (kernel avx2 on a CPU without it has stopped above)
+  const bool avx2 = (kernel != KERNEL_GENERIC) && cpu_has_avx2();
   if (comm->me == 0 && (avx2 != use_avx2 || !kernel_reported))
     utils::logmesg(lmp, "pair lubcontact: force loop built for {}\n",
                    avx2 ? "AVX2 and FMA (kernel avx2)" : "any CPU (kernel generic)");

@@ -192,8 +192,8 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
           record.fc_n = fc_n;
           record.frep = frep;
           record.contact = (h < 0.0);
-          record.below_hmin = !lubricated;
-          for (int k = 0; k < 3; k++) record.del[k] = del3[k];
+          record.below_hmin = (h < tp.hmin);
+          store3(record.del, del);
           store3(record.n, n);
           store3(record.dvt, dvt);
           store3(record.flub_t, flub_t);

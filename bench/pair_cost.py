@@ -10,8 +10,9 @@ For each packing (N, phi) it develops a sheared state with pair lubcontact
   lubcontact-squeeze  squeeze lubrication only, contact with history
   gran                pair gran/hooke/history (contact only: the floor of a history loop)
   lubpoly+gran        hybrid/overlay lubricate/poly + gran/hooke/history (newton off)
-on 1 and 2 ranks, interleaved and repeated; writes the median time per step
-and the ratios to bench/results/pair_cost.csv. Run it on a quiet machine
+on 1 and 2 ranks, interleaved and repeated; writes the median time per step,
+the ratios of the medians and the range of lubcontact / gran over the repeats
+to bench/results/pair_cost.csv. Run it on a quiet machine
 (bench/run takes a lock and waits for one).
 """
 
@@ -52,6 +53,11 @@ def main(argv=None):
                     row = dict(N=N, phi=phi, ranks=ranks)
                     row.update({f"{m}_us_per_step": 1e6 * med[m] for m in MODELS})
                     row["lubcontact_over_gran"] = med["lubcontact"] / med["gran"]
+                    # the two runs of one repeat are neighbours in time: their ratio
+                    # shows how far the host's drifts move it
+                    per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
+                    row["lubcontact_over_gran_min"] = min(per_repeat)
+                    row["lubcontact_over_gran_max"] = max(per_repeat)
                     row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
                     row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
                     row["lubcontact_mbytes_per_rank"] = memory["lubcontact"]

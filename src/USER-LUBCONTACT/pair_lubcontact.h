@@ -117,7 +117,7 @@ class PairLubContact : public Pair {
   // they give at h_min, which every pair closer than h_min feels
   struct TypePair {
     double hmin, hmax, six_pi_eta, pi_eta, kn, kt, mu, krep;
-    double seen_ai, seen_aj;
+    double seen_ai = -1.0, seen_aj = -1.0;    // no radius matches before the first pair
     LubContact::ResistanceCoefficients resistance;
     LubContact::Resistance at_hmin;
   };

@@ -132,6 +132,8 @@ void PairLubContact::compute(int eflag, int vflag)
       tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
     }
 
+  if (neighbor->ago == 0 && list->inum > 0) order_neighbours_by_kind();
+
   if (list->inum > 0) {
 #ifdef LUBCONTACT_HAVE_AVX2
     if (use_avx2)
@@ -142,6 +144,54 @@ void PairLubContact::compute(int eflag, int vflag)
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   After each rebuild, put every atom's neighbours in the order touching,
+   inside h_min, inside h_max, beyond, moving the history with them.  The
+   force loop then meets each kind in one run, so its branches on the gap
+   are taken the same way many times in a row until the next rebuild.
+------------------------------------------------------------------------- */
+
+void PairLubContact::order_neighbours_by_kind()
+{
+  const double *const x = atom->x[0];
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int ntypes1 = atom->ntypes + 1;
+  std::vector<int> kind, order, jtmp, ttmp;
+  std::vector<double> htmp;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int jnum = list->numneigh[i];
+    if (jnum < 2) continue;
+    int *const jlist = list->firstneigh[i];
+    int *const touch = fix_history->firstflag[i];
+    double *const history = fix_history->firstvalue[i];
+    kind.resize(jnum);
+    int counts[4] = {0, 0, 0, 0};
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const TypePair &tp = type_pairs[type[i] * ntypes1 + type[j]];
+      const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
+                   dz = x[3 * i + 2] - x[3 * j + 2];
+      const double h = std::sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+      kind[jj] = (h < 0.0) ? 0 : (h <= tp.hmin) ? 1 : (h < tp.hmax) ? 2 : 3;
+      counts[kind[jj]]++;
+    }
+    int start[4] = {0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2]};
+    order.resize(jnum);
+    for (int jj = 0; jj < jnum; jj++) order[start[kind[jj]]++] = jj;
+    jtmp.assign(jlist, jlist + jnum);
+    ttmp.assign(touch, touch + jnum);
+    htmp.assign(history, history + SIZE_HISTORY * jnum);
+    for (int k = 0; k < jnum; k++) {
+      jlist[k] = jtmp[order[k]];
+      touch[k] = ttmp[order[k]];
+      for (int c = 0; c < SIZE_HISTORY; c++)
+        history[SIZE_HISTORY * k + c] = htmp[SIZE_HISTORY * order[k] + c];
+    }
+  }
 }
 
 /* ---------------------------------------------------------------------- */

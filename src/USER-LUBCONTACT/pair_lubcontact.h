@@ -136,6 +136,7 @@ class PairLubContact : public Pair {
   void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
   static bool cpu_has_avx2();
   void allocate();
+  void order_neighbours_by_kind();
   void set_coeff(int i, int j, const double *values);
   void read_parameter_file(const char *file, const char *name, double *values);
   void estimate_stable_timestep();

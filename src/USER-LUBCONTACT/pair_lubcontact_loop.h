@@ -97,7 +97,8 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
       const V del = xi - V::load(&x[j3]);
       const double rsq = dot(del, del);
       const double radsum = ai + aj;
-      const double hcut = tp.hmax;
+      // without lubrication, repulsion or observers only touching pairs have forces
+      const double hcut = (TALLY || REPULSION || level != Lubrication::None) ? tp.hmax : 0.0;
       if (rsq >= (radsum + hcut) * (radsum + hcut)) {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;

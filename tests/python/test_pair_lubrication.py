@@ -182,6 +182,36 @@ def test_squeeze_level_has_no_shear_or_pump():
     assert np.abs(none["f"]).max() == 0.0 and np.abs(none["torque"]).max() == 0.0
 
 
+def velocities_after_a_run(level, thermo_every):
+    ai, aj, h = 0.5, 0.7, 2e-3
+    n, vi, vj, wi, wj = case(8)
+    xi = XJ + (ai + aj + h) * np.asarray(n)
+    lmp = new_lammps()
+    place_spheres(lmp, [dict(x=xi, d=2 * ai, v=vi, w=wi), dict(x=XJ, d=2 * aj, v=vj, w=wj)],
+                  pair_style=f"pair_style lubcontact lubrication {level}",
+                  pair_coeff=coeff_line(LUB_COEFFS),
+                  extra=["fix move all nve/sphere", "timestep 1e-4",
+                         f"thermo {thermo_every}", "thermo_style custom step pe press"])
+    start = {q: per_atom(lmp, q) for q in ("v", "omega")}
+    lmp.command("run 40")
+    end = {q: per_atom(lmp, q) for q in ("v", "omega")}
+    lmp.close()
+    return start, end
+
+
+@pytest.mark.parametrize("level", ["none", "squeeze", "full"])
+def test_steps_that_tally_nothing_give_the_same_motion(level):
+    # steps without energy, virial or observers take a shorter path when there
+    # is no lubrication and no repulsion; a pair inside h_max that does not
+    # touch must move the same as when every step tallies (thermo 1)
+    start, every = velocities_after_a_run(level, 1)
+    _, rarely = velocities_after_a_run(level, 0)
+    for q in ("v", "omega"):
+        np.testing.assert_allclose(rarely[q], every[q], rtol=1e-13, atol=1e-15)
+    damped = np.abs(every["v"] - start["v"]).max()
+    assert damped == 0.0 if level == "none" else damped > 1e-3 * np.abs(start["v"]).max()
+
+
 @pytest.mark.parametrize("beta", RATIOS)
 @pytest.mark.parametrize("h", [1e-4, 3e-3, 3e-2])
 def test_swapping_i_and_j_gives_the_same_forces(beta, h):

@@ -107,6 +107,8 @@ def model_lines(name):
         return [f"pair_style lubcontact", f"pair_coeff * * {PARAMS} base"]
     if name == "lubcontact-squeeze":
         return [f"pair_style lubcontact lubrication squeeze", f"pair_coeff * * {PARAMS} base"]
+    if name == "lubcontact-contact":
+        return [f"pair_style lubcontact lubrication none", f"pair_coeff * * {PARAMS} base"]
     if name == "gran":
         return [f"pair_style gran/hooke/history {kn} {kt} 0 0 {mu} 0", "pair_coeff * *"]
     if name == "lubpoly+gran":
@@ -119,7 +121,8 @@ def model_lines(name):
     raise ValueError(name)
 
 
-NEWTON = {"lubcontact": "on", "lubcontact-squeeze": "on", "gran": "on", "lubpoly+gran": "off"}
+NEWTON = {"lubcontact": "on", "lubcontact-squeeze": "on", "lubcontact-contact": "on", "gran": "on",
+          "lubpoly+gran": "off"}
 
 
 def develop_state(N, phi, path, strain=0.5, gdot=0.05, seed=1, dt=0.001, ranks=2):

@@ -8,6 +8,7 @@ For each packing (N, phi) it develops a sheared state with pair lubcontact
 (rate 0.01) from that state with
   lubcontact          the full model (lubrication full, contact with history)
   lubcontact-squeeze  squeeze lubrication only, contact with history
+  lubcontact-contact  no lubrication: contact with history only, the same physics as gran
   gran                pair gran/hooke/history (contact only: the floor of a history loop)
   lubpoly+gran        hybrid/overlay lubricate/poly + gran/hooke/history (newton off)
 on 1 and 2 ranks, interleaved and repeated; writes the median time per step,
@@ -24,7 +25,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
-MODELS = ("lubcontact", "lubcontact-squeeze", "gran", "lubpoly+gran")
+MODELS = ("lubcontact", "lubcontact-squeeze", "lubcontact-contact", "gran", "lubpoly+gran")
 
 
 def main(argv=None):
@@ -60,6 +61,7 @@ def main(argv=None):
                     row["lubcontact_over_gran_max"] = max(per_repeat)
                     row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
                     row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
+                    row["contact_only_over_gran"] = med["lubcontact-contact"] / med["gran"]
                     row["lubcontact_mbytes_per_rank"] = memory["lubcontact"]
                     row["spread_lubcontact"] = (max(times["lubcontact"]) - min(times["lubcontact"])) \
                         / med["lubcontact"]

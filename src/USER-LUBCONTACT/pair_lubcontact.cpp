@@ -132,7 +132,12 @@ void PairLubContact::compute(int eflag, int vflag)
       tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
     }
 
-  if (neighbor->ago == 0 && list->inum > 0) order_neighbours_by_kind();
+  if (neighbor->ago == 0) {
+    // the ordering costs about what it saves in five steps: lists rebuilt
+    // more often than that (judged by the last one) are taken as built
+    if (update->ntimestep - last_list_build >= 5) order_neighbours_by_kind();
+    last_list_build = update->ntimestep;
+  }
 
   if (list->inum > 0) {
 #ifdef LUBCONTACT_HAVE_AVX2
@@ -151,6 +156,8 @@ void PairLubContact::compute(int eflag, int vflag)
    inside h_min, inside h_max, beyond, moving the history with them.  The
    force loop then meets each kind in one run, so its branches on the gap
    are taken the same way many times in a row until the next rebuild.
+   Kept cheap for lists rebuilt every step: squared distances only, and
+   rows already in order (most of them, as gaps change slowly) are left.
 ------------------------------------------------------------------------- */
 
 void PairLubContact::order_neighbours_by_kind()
@@ -159,37 +166,44 @@ void PairLubContact::order_neighbours_by_kind()
   const double *const radius = atom->radius;
   const int *const type = atom->type;
   const int ntypes1 = atom->ntypes + 1;
-  std::vector<int> kind, order, jtmp, ttmp;
-  std::vector<double> htmp;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int jnum = list->numneigh[i];
     if (jnum < 2) continue;
     int *const jlist = list->firstneigh[i];
-    int *const touch = fix_history->firstflag[i];
-    double *const history = fix_history->firstvalue[i];
-    kind.resize(jnum);
+    const TypePair *const type_row = &type_pairs[type[i] * ntypes1];
+    if (static_cast<int>(kind_of_neighbour.size()) < jnum) kind_of_neighbour.resize(jnum);
     int counts[4] = {0, 0, 0, 0};
-    for (int jj = 0; jj < jnum; jj++) {
+    bool in_order = true;
+    for (int jj = 0, previous = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const TypePair &tp = type_pairs[type[i] * ntypes1 + type[j]];
+      const TypePair &tp = type_row[type[j]];
       const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
                    dz = x[3 * i + 2] - x[3 * j + 2];
-      const double h = std::sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
-      kind[jj] = (h < 0.0) ? 0 : (h <= tp.hmin) ? 1 : (h < tp.hmax) ? 2 : 3;
-      counts[kind[jj]]++;
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double radsum = radius[i] + radius[j], near = radsum + tp.hmin,
+                   far = radsum + tp.hmax;
+      // 0 touching, 1 within h_min, 2 within h_max, 3 beyond
+      const int kind = (rsq >= radsum * radsum) + (rsq > near * near) + (rsq >= far * far);
+      kind_of_neighbour[jj] = kind;
+      counts[kind]++;
+      in_order = in_order && kind >= previous;
+      previous = kind;
     }
-    int start[4] = {0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2]};
-    order.resize(jnum);
-    for (int jj = 0; jj < jnum; jj++) order[start[kind[jj]]++] = jj;
-    jtmp.assign(jlist, jlist + jnum);
-    ttmp.assign(touch, touch + jnum);
-    htmp.assign(history, history + SIZE_HISTORY * jnum);
-    for (int k = 0; k < jnum; k++) {
-      jlist[k] = jtmp[order[k]];
-      touch[k] = ttmp[order[k]];
+    if (in_order) continue;
+
+    int *const touch = fix_history->firstflag[i];
+    double *const history = fix_history->firstvalue[i];
+    row_copy_j.assign(jlist, jlist + jnum);
+    row_copy_touch.assign(touch, touch + jnum);
+    row_copy_history.assign(history, history + SIZE_HISTORY * jnum);
+    int next[4] = {0, counts[0], counts[0] + counts[1], counts[0] + counts[1] + counts[2]};
+    for (int jj = 0; jj < jnum; jj++) {
+      const int k = next[kind_of_neighbour[jj]]++;
+      jlist[k] = row_copy_j[jj];
+      touch[k] = row_copy_touch[jj];
       for (int c = 0; c < SIZE_HISTORY; c++)
-        history[SIZE_HISTORY * k + c] = htmp[SIZE_HISTORY * order[k] + c];
+        history[SIZE_HISTORY * k + c] = row_copy_history[SIZE_HISTORY * jj + c];
     }
   }
 }

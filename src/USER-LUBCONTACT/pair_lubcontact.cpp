@@ -133,8 +133,8 @@ void PairLubContact::compute(int eflag, int vflag)
     }
 
   if (neighbor->ago == 0) {
-    // the ordering costs about what it saves in five steps: lists rebuilt
-    // more often than that (judged by the last one) are taken as built
+    // one ordering costs about what it saves in three steps: lists rebuilt
+    // more often than every five (judged by the last one) are taken as built
     if (update->ntimestep - last_list_build >= 5) order_neighbours_by_kind();
     last_list_build = update->ntimestep;
   }

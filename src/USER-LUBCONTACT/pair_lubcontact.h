@@ -137,10 +137,10 @@ class PairLubContact : public Pair {
   static bool cpu_has_avx2();
   void allocate();
   void order_neighbours_by_kind();
-  bigint last_list_build = -1000;    // step of the last rebuild that compute() saw
   // its scratch rows, kept between calls
   std::vector<int> kind_of_neighbour, row_copy_j, row_copy_touch;
   std::vector<double> row_copy_history;
+  bigint last_list_build = -1000;    // step of the last rebuild that compute() saw
   void set_coeff(int i, int j, const double *values);
   void read_parameter_file(const char *file, const char *name, double *values);
   void estimate_stable_timestep();

@@ -209,7 +209,10 @@ def test_steps_that_tally_nothing_give_the_same_motion(level):
     for q in ("v", "omega"):
         np.testing.assert_allclose(rarely[q], every[q], rtol=1e-13, atol=1e-15)
     damped = np.abs(every["v"] - start["v"]).max()
-    assert damped == 0.0 if level == "none" else damped > 1e-3 * np.abs(start["v"]).max()
+    if level == "none":
+        assert damped == 0.0
+    else:
+        assert damped > 1e-3 * np.abs(start["v"]).max()
 
 
 @pytest.mark.parametrize("beta", RATIOS)

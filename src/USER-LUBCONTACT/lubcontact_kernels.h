@@ -194,8 +194,11 @@ inline ResistanceCoefficients resistance_coefficients(double ai, double aj, Pump
   const double p = a1 * a2, q = a1 * a1 + a2 * a2;
   const double s_inv = 1.0 / (a1 + a2);
   const double s2_inv = s_inv * s_inv, s3_inv = s2_inv * s_inv, s4_inv = s2_inv * s2_inv;
-  c.log_p = std::log(p);
-  c.l_diff = (a1 == a2) ? 0.0 : std::log(a1 / a2);
+  // the pair loop recomputes these whenever a type pair's radii change (one
+  // type with several sizes): the inlined logarithm, and no division for l_diff
+  const double log_a1 = log_positive(a1), log_a2 = log_positive(a2);
+  c.log_p = log_a1 + log_a2;
+  c.l_diff = log_a1 - log_a2;
 
   // squeeze: a1^2 a2^2 / (s^2 h) + P2 (a1^2 L1 + a2^2 L2) / (10 s^3) + P4 h (L1 + L2) / (42 s^4)
   const double p2 = q + 7.0 * p;

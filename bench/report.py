@@ -61,7 +61,8 @@ def provenance(comments):
 def cost():
     rows, comments = read("pair_cost")
     return table(["N", "phi", "ranks", "lubcontact µs/step", "squeeze-only µs/step",
-                  "contact-only µs/step", "gran/hooke/history µs/step", "lubricate/poly+gran µs/step",
+                  "contact-only µs/step", "gran/hooke/history µs/step",
+                  "lubricate/poly+gran µs/step",
                   "lubcontact / gran", "lubcontact / gran within one repeat, min – max",
                   "contact-only / gran", "lubricate/poly+gran / lubcontact",
                   "spread of lubcontact's repeats"],
@@ -70,7 +71,8 @@ def cost():
                    fmt(r["lubcontact-contact_us_per_step"]), fmt(r["gran_us_per_step"]),
                    fmt(r["lubpoly+gran_us_per_step"]), fmt(r["lubcontact_over_gran"]),
                    f"{fmt(r['lubcontact_over_gran_min'])} – {fmt(r['lubcontact_over_gran_max'])}",
-                   fmt(r["contact_only_over_gran"]), fmt(r["lubpoly_gran_over_lubcontact"]), fmt(r["spread_lubcontact"], 2)]
+                   fmt(r["contact_only_over_gran"]), fmt(r["lubpoly_gran_over_lubcontact"]),
+                   fmt(r["spread_lubcontact"], 2)]
                   for r in rows]) + [""] + \
         provenance(comments)
 

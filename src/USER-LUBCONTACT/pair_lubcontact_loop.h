@@ -66,6 +66,8 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
   const auto level = static_cast<Lubrication>(lubrication_level);
   const auto form = static_cast<PumpForm>(pump_form);
   const int ntypes1 = atom->ntypes + 1;
+  // without lubrication, repulsion or observers only touching pairs have forces
+  const bool touching_only = !TALLY && !REPULSION && level == Lubrication::None;
 
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
@@ -97,8 +99,7 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
       const V del = xi - V::load(&x[j3]);
       const double rsq = dot(del, del);
       const double radsum = ai + aj;
-      // without lubrication, repulsion or observers only touching pairs have forces
-      const double hcut = (TALLY || REPULSION || level != Lubrication::None) ? tp.hmax : 0.0;
+      const double hcut = touching_only ? 0.0 : tp.hmax;
       if (rsq >= (radsum + hcut) * (radsum + hcut)) {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;

@@ -222,6 +222,27 @@ void PairLubContact::unstable(const char *what, int i, int j, double h)
   error->one(FLERR, message);
 }
 
+// Atom i's force has become non-finite: name the first of its pairs whose
+// force single() finds non-finite (the pair loop checks only the sum).
+void PairLubContact::non_finite_force(int i)
+{
+  const int *jlist = list->firstneigh[i];
+  int first = -1;
+  for (int jj = 0; jj < list->numneigh[i]; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    double del[3];
+    for (int k = 0; k < 3; k++) del[k] = atom->x[i][k] - atom->x[j][k];
+    double fforce;
+    single(i, j, atom->type[i], atom->type[j], LubContact::dot3(del, del), 1.0, 1.0, fforce);
+    bool finite = std::isfinite(fforce);
+    for (int k = 0; k < NSINGLE; k++) finite = finite && std::isfinite(svector[k]);
+    if (first < 0) first = j;
+    if (!finite) unstable("non-finite force", i, j, svector[S_GAP]);
+  }
+  // (finite pair forces whose sum overflows)
+  unstable("non-finite force", i, first < 0 ? i : first, NAN);
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairLubContact::allocate()

@@ -147,6 +147,7 @@ class PairLubContact : public Pair {
   void check_hmax_against_radii();
   const double *find_history(int i, int j) const;
   [[noreturn]] void unstable(const char *what, int i, int j, double h);
+  [[noreturn]] void non_finite_force(int i);
 };
 
 }    // namespace LAMMPS_NS

@@ -158,7 +158,6 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
 
       const V ftan = flub_t + fc_t;
       const V fpair = (flub_n + fc_n + frep) * n + ftan;
-      if (!all_finite(fpair)) unstable("non-finite force", i, j, h);
 
       // torques: lever arm of the tangential forces, plus the pump couple
       const V nxft = cross(n, ftan);
@@ -204,6 +203,8 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
         }
       }
     }
+    // a non-finite force of any of i's pairs makes fi non-finite: checked once per atom
+    if (!all_finite(fi)) non_finite_force(i);
     store3(&f[3 * i], V::load(&f[3 * i]) + fi);
     store3(&torque[3 * i], V::load(&torque[3 * i]) + ti);
   }

@@ -7,6 +7,7 @@ compared with each other are interleaved and repeated, and medians are used,
 so that slow drifts of the machine hit every variant alike.
 """
 
+import concurrent.futures
 import csv
 import os
 import platform
@@ -167,6 +168,15 @@ def time_per_step(model, data, steps, ranks=1):
     (Mbytes) and, on one rank, the peak resident memory (kB)."""
     out = run_deck(timing_deck(model, data, steps), ranks=ranks)
     return loop_times(out)[-1] / steps, memory_mbytes(out), max_rss_kbytes(out)
+
+
+def times_per_step_together(runs, data):
+    """Seconds per step of one-rank runs started at the same time, one per core, so
+    that whatever the host does meanwhile slows them alike. `runs` maps each
+    model to its number of steps (choose them so the runs last about as long)."""
+    with concurrent.futures.ThreadPoolExecutor(len(runs)) as pool:
+        futures = {m: pool.submit(time_per_step, m, data, steps, 1) for m, steps in runs.items()}
+        return {m: f.result()[0] for m, f in futures.items()}
 
 
 def median(values):

@@ -15,6 +15,13 @@ on 1 and 2 ranks, interleaved and repeated; writes the median time per step,
 the ratios of the medians and the range of lubcontact / gran over the repeats
 to bench/results/pair_cost.csv. Run it on a quiet machine
 (bench/run takes a lock and waits for one).
+
+On one rank, each repeat also runs lubcontact and gran at the same time, one on
+each of two cores (gran for as many more steps as it is faster, so that the two
+last about as long): the host's slow and fast spells then hit both alike, and
+the ratio of that pair of runs (together_lubcontact_over_gran, the median and
+range over the repeats) varies far less from repeat to repeat than the ratio
+of runs made one after the other.
 """
 
 import argparse
@@ -45,11 +52,17 @@ def main(argv=None):
                 for ranks in args.ranks:
                     times = {m: [] for m in MODELS}
                     memory = {}
+                    together = []
                     for _ in range(args.repeats):
                         for model in MODELS:    # interleaved
                             t, mem, _ = lcbench.time_per_step(model, data, args.steps, ranks)
                             times[model].append(t)
                             memory[model] = mem
+                        if ranks == 1 and (os.cpu_count() or 1) >= 2:
+                            faster = max(1, round(times["lubcontact"][-1] / times["gran"][-1]))
+                            t = lcbench.times_per_step_together(
+                                {"lubcontact": args.steps, "gran": faster * args.steps}, data)
+                            together.append(t["lubcontact"] / t["gran"])
                     med = {m: lcbench.median(t) for m, t in times.items()}
                     row = dict(N=N, phi=phi, ranks=ranks)
                     row.update({f"{m}_us_per_step": 1e6 * med[m] for m in MODELS})
@@ -59,6 +72,11 @@ def main(argv=None):
                     per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
                     row["lubcontact_over_gran_min"] = min(per_repeat)
                     row["lubcontact_over_gran_max"] = max(per_repeat)
+                    nan = float("nan")
+                    row["together_lubcontact_over_gran"] = \
+                        lcbench.median(together) if together else nan
+                    row["together_min"] = min(together) if together else nan
+                    row["together_max"] = max(together) if together else nan
                     row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
                     row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
                     row["contact_only_over_gran"] = med["lubcontact-contact"] / med["gran"]

@@ -58,12 +58,20 @@ def provenance(comments):
     return [f"<sub>{'; '.join(comments)}</sub>"] if comments else []
 
 
+def together(row):
+    """The ratio of lubcontact and gran run at the same time (one-rank rows only)."""
+    median = fmt(row.get("together_lubcontact_over_gran", "nan"))
+    return median if median == "–" else \
+        f"{median} ({fmt(row['together_min'])} – {fmt(row['together_max'])})"
+
+
 def cost():
     rows, comments = read("pair_cost")
     return table(["N", "phi", "ranks", "lubcontact µs/step", "squeeze-only µs/step",
                   "contact-only µs/step", "gran/hooke/history µs/step",
                   "lubricate/poly+gran µs/step",
                   "lubcontact / gran", "lubcontact / gran within one repeat, min – max",
+                  "lubcontact / gran, run together (median, min – max)",
                   "contact-only / gran", "lubricate/poly+gran / lubcontact",
                   "spread of lubcontact's repeats"],
                  [[r["N"], r["phi"], r["ranks"], fmt(r["lubcontact_us_per_step"]),
@@ -71,6 +79,7 @@ def cost():
                    fmt(r["lubcontact-contact_us_per_step"]), fmt(r["gran_us_per_step"]),
                    fmt(r["lubpoly+gran_us_per_step"]), fmt(r["lubcontact_over_gran"]),
                    f"{fmt(r['lubcontact_over_gran_min'])} – {fmt(r['lubcontact_over_gran_max'])}",
+                   together(r),
                    fmt(r["contact_only_over_gran"]), fmt(r["lubpoly_gran_over_lubcontact"]),
                    fmt(r["spread_lubcontact"], 2)]
                   for r in rows]) + [""] + \

@@ -2,7 +2,7 @@
 
     /usr/bin/python3 bench/compare_builds.py BUILD_DIR [BUILD_DIR ...] [--N 1000]
                                              [--phi 0.54] [--repeats 5] [--steps 2000]
-                                             [--kernels auto generic avx2]
+                                             [--kernels auto generic avx2] [--together]
 
 Each BUILD_DIR is a CMake build folder holding lmp_lubcontact (configure a
 second one from another checkout or with other flags). Their runs of the same
@@ -12,9 +12,16 @@ each build's ratio to gran/hooke/history. With --kernels generic avx2 each
 build runs once per value of pair_style lubcontact's kernel keyword (every
 build must know that keyword). For the effect of a change to the pair loop;
 run it on a quiet machine (bench/run is not needed: nothing is written).
+
+With --together and two builds, each repeat runs the two builds' decks at the
+same time, one on each core, so that the host's slow and fast spells hit both
+alike; it also prints the median and range over the repeats of the second
+build's pair time over the first's, steadier than the ratio of the medians
+of runs made one after the other.
 """
 
 import argparse
+import concurrent.futures
 import os
 import statistics
 import sys
@@ -33,7 +40,11 @@ def main(argv=None):
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--kernels", nargs="+", default=[None],
                         help="values of pair_style lubcontact's kernel keyword to run each build with")
+    parser.add_argument("--together", action="store_true",
+                        help="run the two builds at the same time, one per core")
     args = parser.parse_args(argv)
+    if args.together and (len(args.builds) != 2 or len(args.kernels) != 1):
+        parser.error("--together compares two builds, with one kernel value")
     launchers = [os.path.join(os.path.abspath(b), "lmp_lubcontact") for b in args.builds]
     for exe in launchers:
         if not os.access(exe, os.X_OK):
@@ -50,10 +61,19 @@ def main(argv=None):
         runs = [(exe, kernel) for exe in launchers for kernel in args.kernels]
         runs.append((launchers[0], "gran"))
         times = {run: [] for run in runs}
+        def timed(exe, deck):
+            out = lcbench.run_deck(decks[deck], cwd=tmp, executable=exe)
+            times[(exe, deck)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
+
         for _ in range(args.repeats):
-            for exe, deck in runs:
-                out = lcbench.run_deck(decks[deck], cwd=tmp, executable=exe)
-                times[(exe, deck)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))
+            if args.together:
+                with concurrent.futures.ThreadPoolExecutor(2) as pool:
+                    for future in [pool.submit(timed, *run) for run in runs[:2]]:
+                        future.result()
+                timed(*runs[2])
+            else:
+                for run in runs:
+                    timed(*run)
     gran_loop = statistics.median(t for t, _ in times[(launchers[0], "gran")])
     for (exe, deck), values in times.items():
         loop = statistics.median(t for t, _ in values)
@@ -64,6 +84,11 @@ def main(argv=None):
             label = os.path.dirname(exe) + (f" kernel {deck}" if deck else "")
             ratio = f"  loop / gran {loop / gran_loop:.3f}"
         print(f"{label:50s} loop {loop:.4f} s  pair {pair:.4f} s{ratio}")
+    if args.together:
+        first, second = (times[run] for run in runs[:2])
+        ratios = [b[1] / a[1] for a, b in zip(first, second)]
+        print(f"pair time, second build / first, run together: median "
+              f"{statistics.median(ratios):.3f} (min {min(ratios):.3f}, max {max(ratios):.3f})")
 
 
 if __name__ == "__main__":

@@ -61,6 +61,7 @@ def main(argv=None):
         runs = [(exe, kernel) for exe in launchers for kernel in args.kernels]
         runs.append((launchers[0], "gran"))
         times = {run: [] for run in runs}
+
         def timed(exe, deck):
             out = lcbench.run_deck(decks[deck], cwd=tmp, executable=exe)
             times[(exe, deck)].append((lcbench.loop_times(out)[-1], lcbench.pair_times(out)[-1]))

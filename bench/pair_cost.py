@@ -59,9 +59,9 @@ def main(argv=None):
                             times[model].append(t)
                             memory[model] = mem
                         if ranks == 1 and (os.cpu_count() or 1) >= 2:
-                            faster = max(1, round(times["lubcontact"][-1] / times["gran"][-1]))
+                            gran_speedup = max(1, round(times["lubcontact"][-1] / times["gran"][-1]))
                             t = lcbench.times_per_step_together(
-                                {"lubcontact": args.steps, "gran": faster * args.steps}, data)
+                                {"lubcontact": args.steps, "gran": gran_speedup * args.steps}, data)
                             together.append(t["lubcontact"] / t["gran"])
                     med = {m: lcbench.median(t) for m, t in times.items()}
                     row = dict(N=N, phi=phi, ranks=ranks)

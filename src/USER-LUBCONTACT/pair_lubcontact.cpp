@@ -227,7 +227,7 @@ void PairLubContact::unstable(const char *what, int i, int j, double h)
 void PairLubContact::non_finite_force(int i)
 {
   const int *jlist = list->firstneigh[i];
-  int first = -1;
+  int first = i;    // (i has neighbours: its force is a sum over them)
   for (int jj = 0; jj < list->numneigh[i]; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
     double del[3];
@@ -236,11 +236,11 @@ void PairLubContact::non_finite_force(int i)
     single(i, j, atom->type[i], atom->type[j], LubContact::dot3(del, del), 1.0, 1.0, fforce);
     bool finite = std::isfinite(fforce);
     for (int k = 0; k < NSINGLE; k++) finite = finite && std::isfinite(svector[k]);
-    if (first < 0) first = j;
+    if (jj == 0) first = j;
     if (!finite) unstable("non-finite force", i, j, svector[S_GAP]);
   }
-  // (finite pair forces whose sum overflows)
-  unstable("non-finite force", i, first < 0 ? i : first, NAN);
+  // finite pair forces whose sum overflowed: the first neighbour stands for them
+  unstable("non-finite force", i, first, NAN);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -71,7 +71,7 @@ def main(argv=None):
                 with concurrent.futures.ThreadPoolExecutor(2) as pool:
                     for future in [pool.submit(timed, *run) for run in runs[:2]]:
                         future.result()
-                timed(*runs[2])
+                timed(*runs[-1])    # gran/hooke/history alone
             else:
                 for run in runs:
                     timed(*run)

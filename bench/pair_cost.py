@@ -72,11 +72,10 @@ def main(argv=None):
                     per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
                     row["lubcontact_over_gran_min"] = min(per_repeat)
                     row["lubcontact_over_gran_max"] = max(per_repeat)
-                    nan = float("nan")
-                    row["together_lubcontact_over_gran"] = \
-                        lcbench.median(together) if together else nan
-                    row["together_min"] = min(together) if together else nan
-                    row["together_max"] = max(together) if together else nan
+                    stats = (lcbench.median(together), min(together), max(together)) \
+                        if together else (float("nan"),) * 3
+                    row.update(zip(("together_lubcontact_over_gran", "together_min",
+                                    "together_max"), stats))
                     row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
                     row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
                     row["contact_only_over_gran"] = med["lubcontact-contact"] / med["gran"]

@@ -2,22 +2,22 @@
 # through the Python module (pytest), all run by ctest.
 find_package(GTest REQUIRED)
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-set(AVX2_UNIT_TEST_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_vec3_avx2.cpp)
-list(REMOVE_ITEM UNIT_TEST_SOURCES ${AVX2_UNIT_TEST_SOURCE})
+file(GLOB AVX2_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_avx2.cpp)
+list(REMOVE_ITEM UNIT_TEST_SOURCES ${AVX2_UNIT_TEST_SOURCES})
 add_executable(lubcontact_unit_tests ${UNIT_TEST_SOURCES})
 target_include_directories(lubcontact_unit_tests PRIVATE ${LUBCONTACT_SRC_DIR})
 target_link_libraries(lubcontact_unit_tests PRIVATE GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(lubcontact_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
-# The AVX2 3-vectors, in an executable of their own built for AVX2 (nothing
+# The AVX2 3-vectors and lanes (unit/*_avx2.cpp), in an executable of their own built for AVX2 (nothing
 # else in it may run on a CPU without), where this machine can run it.
 if(LUBCONTACT_HAVE_AVX2)
   include(CheckCXXSourceRuns)
   check_cxx_source_runs("int main() { return (__builtin_cpu_supports(\"avx2\") &&
                          __builtin_cpu_supports(\"fma\")) ? 0 : 1; }" LUBCONTACT_CPU_RUNS_AVX2)
   if(LUBCONTACT_CPU_RUNS_AVX2)
-    add_executable(lubcontact_unit_tests_avx2 ${AVX2_UNIT_TEST_SOURCE})
+    add_executable(lubcontact_unit_tests_avx2 ${AVX2_UNIT_TEST_SOURCES})
     target_compile_options(lubcontact_unit_tests_avx2 PRIVATE -mavx2 -mfma)
     target_include_directories(lubcontact_unit_tests_avx2 PRIVATE ${LUBCONTACT_SRC_DIR})
     target_link_libraries(lubcontact_unit_tests_avx2 PRIVATE GTest::gtest_main)

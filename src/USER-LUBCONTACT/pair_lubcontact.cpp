@@ -23,6 +23,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -206,6 +207,80 @@ void PairLubContact::order_neighbours_by_kind()
         history[SIZE_HISTORY * k + c] = row_copy_history[SIZE_HISTORY * jj + c];
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   Whether all atoms (owned and ghost) of each type have one radius, which
+   the lane form of the loop needs; type_radius[t] is then it, or -1 for a
+   type without atoms here.  A pass over the atoms, as fix adapt or a
+   polydisperse type may change radii at any step.
+------------------------------------------------------------------------- */
+
+bool PairLubContact::one_radius_per_type()
+{
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  type_radius.assign(atom->ntypes + 1, -1.0);
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) {
+    double &r = type_radius[type[i]];
+    if (r != radius[i]) {
+      if (r >= 0.0) return false;
+      r = radius[i];
+    }
+  }
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   The lane form's queues (one per ordered type pair, empty) with what they
+   read of their type pair; the resistance coefficients follow the types'
+   radii.  Here, not in the AVX2 file: the std::vector code it needs must
+   not be compiled for AVX2 (tools/check-avx2-symbols).
+------------------------------------------------------------------------- */
+
+void PairLubContact::prepare_lane_queues()
+{
+  using namespace LubContact;
+  const int ntypes1 = atom->ntypes + 1;
+  const auto level = static_cast<Lubrication>(lubrication_level);
+  bool repulsion = false;
+  for (const TypePair &tp : type_pairs) repulsion = repulsion || tp.krep > 0.0;
+  // as in the one-pair loop: without lubrication or repulsion only touching pairs have forces
+  const bool touching_only = !repulsion && level == Lubrication::None;
+
+  constexpr int QUEUE_DOUBLES = 4 * LaneQueue::NROWS * LaneQueue::CAPACITY;
+  const int nqueues = ntypes1 * ntypes1;
+  if (static_cast<int>(lane_queues.size()) != nqueues) {
+    lane_queues.assign(nqueues, LaneQueue());
+    lane_storage.assign(static_cast<size_t>(nqueues) * QUEUE_DOUBLES + 8, 0.0);
+    // 64-byte aligned rows for the lanes' aligned loads and stores
+    const auto address = reinterpret_cast<std::uintptr_t>(lane_storage.data());
+    double *base = lane_storage.data() + ((64 - address % 64) % 64) / sizeof(double);
+    for (int q = 0; q < nqueues; q++) lane_queues[q].rows = base + q * QUEUE_DOUBLES;
+  }
+  for (int it = 1; it < ntypes1; it++)
+    for (int jt = 1; jt < ntypes1; jt++) {
+      LaneQueue &q = lane_queues[it * ntypes1 + jt];
+      TypePair &tp = type_pairs[it * ntypes1 + jt];
+      q.count = 0;
+      q.tp = &tp;
+      q.ai = type_radius[it];
+      q.aj = type_radius[jt];
+      if (q.ai < 0.0 || q.aj < 0.0) {    // a type without atoms here: no pairs
+        q.cutsq = -1.0;
+        continue;
+      }
+      if (q.ai != tp.seen_ai || q.aj != tp.seen_aj) {
+        tp.resistance = resistance_coefficients(q.ai, q.aj, static_cast<PumpForm>(pump_form));
+        tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
+        tp.seen_ai = q.ai;
+        tp.seen_aj = q.aj;
+      }
+      q.radsum = q.ai + q.aj;
+      const double cut = q.radsum + (touching_only ? 0.0 : tp.hmax);
+      q.cutsq = cut * cut;
+    }
 }
 
 /* ---------------------------------------------------------------------- */

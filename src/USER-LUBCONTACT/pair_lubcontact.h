@@ -134,6 +134,35 @@ class PairLubContact : public Pair {
   template <class V> void eval_instance();
   template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void eval();
   void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
+
+  // The lane form of the loop (AVX2 build, passes that tally nothing, one
+  // radius per type): the pairs inside the cut-off are queued by type pair,
+  // their rows copied into the queue, then worked on four at a time, one
+  // pair per lane of a register, and their results added to the atoms' rows.
+  struct LaneQueue {
+    static constexpr int CAPACITY = 16;    // pairs; a multiple of 4
+    // per pair, rows of four doubles in lane_storage: x_i - x_j with its
+    // squared length, v_i - v_j, a_i w_i + a_j w_j, w_i - w_j, the history;
+    // the results take the first rows' places: force and torque on i, torque
+    // on j, then the new history and whether the pair touches
+    enum Row { DEL = 0, VR, WSUM, DW, U, NROWS, F = DEL, TI = VR, TJ = WSUM };
+    double *rows;
+    int count;
+    double ai, aj, radsum, cutsq;    // of the type pair, whose coefficients are in tp
+    TypePair *tp;
+    int i[CAPACITY], j[CAPACITY];
+    double *history[CAPACITY];
+    int *touch[CAPACITY];
+    static int offset(int r, int k) { return 4 * (r * CAPACITY + k); }
+    double *row(int r, int k) { return rows + offset(r, k); }
+  };
+  std::vector<LaneQueue> lane_queues;    // one per ordered type pair
+  std::vector<double> lane_storage;
+  std::vector<double> type_radius;       // the radius of each type's atoms, if all alike
+  bool one_radius_per_type();
+  void prepare_lane_queues();
+  template <int NEWTON_PAIR> void eval_lanes();
+  template <int NEWTON_PAIR> void work_lane_queue(LaneQueue &);
   static bool cpu_has_avx2();
   void allocate();
   void order_neighbours_by_kind();

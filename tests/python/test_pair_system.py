@@ -103,6 +103,15 @@ def test_generic_and_avx2_loops_give_the_same_forces(packing, reference_run):
     assert_same(sheared(packing, kernel="generic"), reference_run)
 
 
+def test_one_type_of_two_sizes_gives_the_same_forces(packing, reference_run):
+    # with every sphere in type 1 the AVX2 build runs its one-pair form (its
+    # four-pairs-at-a-time form, which the reference runs, needs one radius
+    # per type); both types have the same coefficients, so the physics is the same
+    one_type = ["set type 2 type 1"]
+    assert_same(sheared(packing, extra=one_type), reference_run)
+    assert_same(sheared(packing, extra=one_type, kernel="generic"), reference_run)
+
+
 def test_kernel_auto_picks_the_avx2_loop_when_the_cpu_has_it(packing, tmp_path):
     rc, screen, _ = run_deck(shear_commands(*packing) + ["run 0"], tmp_path)
     assert rc == 0, screen[-1500:]

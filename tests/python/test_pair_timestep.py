@@ -219,6 +219,48 @@ def test_overlap_beyond_the_limit_stops_the_run(tmp_path, limit, stops):
         assert rc == 0, screen[-1500:]
 
 
+def test_overlap_growing_past_the_limit_during_a_run_stops_it(tmp_path):
+    # overlap 0.09 of the diameter, closing at 40: past 0.1 at step 1, a step
+    # that tallies nothing (so the AVX2 build meets it in its four-pair form)
+    spheres = [dict(x=(0.0, 0.0, 0.0), d=1.0, v=(20.0, 0.0, 0.0)),
+               dict(x=(0.91, 0.0, 0.0), d=1.0, v=(-20.0, 0.0, 0.0))]
+    deck = sphere_commands(spheres) + ["timestep 0.001", "fix 1 all nve/sphere", "run 10"]
+    rc, screen, _ = run_deck(deck, tmp_path)
+    assert_stopped_as_unstable(rc, screen)
+    error = [line for line in screen.splitlines() if "ERROR" in line][0]
+    assert "overlap between atoms" in error and "at step 1:" in error, error
+
+
+def test_non_finite_force_during_a_run_stops_it(tmp_path):
+    # a velocity made NaN at the end of step 2: the force of step 3, which
+    # tallies nothing, is the first to see it
+    log = str(tmp_path / "log.lammps")
+    deck = sphere_commands([dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)])
+    script = "\n".join([
+        "import sys, math",
+        f"sys.path.insert(0, {os.path.join(REPO, 'tests', 'python')!r})",
+        "from conftest import new_lammps",
+        "from lammps import lammps",
+        "def poison(ptr):",
+        "    lmp = lammps(ptr=ptr)",
+        "    if lmp.extract_global('ntimestep') == 2:",
+        "        lmp.numpy.extract_atom('v')[0][0] = math.nan",
+        f"lmp = new_lammps(extra=['-log', {log!r}])",
+        f"lmp.commands_list({deck!r})",
+        "lmp.commands_list(['timestep 0.001', 'fix 1 all nve/sphere',",
+        "                   'python poison input 1 SELF format p exists',",
+        "                   'fix 2 all python/invoke 1 end_of_step poison', 'run 10'])",
+        "print('SURVIVED', flush=True)",
+    ])
+    proc = subprocess.run([sys.executable, "-c", script], env=subprocess_env(),
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode != 0 and "SURVIVED" not in proc.stdout
+    with open(log) as f:
+        text = f.read()
+    assert "pair lubcontact: non-finite force between atoms" in text, text[-1500:]
+    assert "at step 3:" in text, text[-700:]
+
+
 def test_non_finite_force_stops_the_run(tmp_path):
     # a NaN velocity (set from Python; no LAMMPS command makes one)
     log = str(tmp_path / "log.lammps")

@@ -232,24 +232,23 @@ def test_overlap_growing_past_the_limit_during_a_run_stops_it(tmp_path):
 
 
 def test_non_finite_force_during_a_run_stops_it(tmp_path):
-    # a velocity made NaN at the end of step 2: the force of step 3, which
-    # tallies nothing, is the first to see it
+    # a velocity made NaN after the forces of step 2 (fix external's
+    # callback): the force of step 3, which tallies nothing, is the first to see it
     log = str(tmp_path / "log.lammps")
     deck = sphere_commands([dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)])
     script = "\n".join([
         "import sys, math",
         f"sys.path.insert(0, {os.path.join(REPO, 'tests', 'python')!r})",
         "from conftest import new_lammps",
-        "from lammps import lammps",
-        "def poison(ptr):",
-        "    lmp = lammps(ptr=ptr)",
-        "    if lmp.extract_global('ntimestep') == 2:",
+        "def poison(lmp, step, nlocal, tag, x, f):",
+        "    if step == 2:",
         "        lmp.numpy.extract_atom('v')[0][0] = math.nan",
         f"lmp = new_lammps(extra=['-log', {log!r}])",
         f"lmp.commands_list({deck!r})",
         "lmp.commands_list(['timestep 0.001', 'fix 1 all nve/sphere',",
-        "                   'python poison input 1 SELF format p exists',",
-        "                   'fix 2 all python/invoke 1 end_of_step poison', 'run 10'])",
+        "                   'fix 2 all external pf/callback 1 1'])",
+        "lmp.set_fix_external_callback('2', poison, lmp)",
+        "lmp.command('run 10')",
         "print('SURVIVED', flush=True)",
     ])
     proc = subprocess.run([sys.executable, "-c", script], env=subprocess_env(),

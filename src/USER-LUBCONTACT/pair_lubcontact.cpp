@@ -209,6 +209,15 @@ void PairLubContact::order_neighbours_by_kind()
   }
 }
 
+/* ---------------------------------------------------------------------- */
+
+bool PairLubContact::some_repulsion() const
+{
+  for (const TypePair &tp : type_pairs)
+    if (tp.krep > 0.0) return true;
+  return false;
+}
+
 /* ----------------------------------------------------------------------
    Whether all atoms (owned and ghost) of each type have one radius, which
    the lane form of the loop needs; type_radius[t] is then it, or -1 for a
@@ -244,10 +253,8 @@ void PairLubContact::prepare_lane_queues()
   using namespace LubContact;
   const int ntypes1 = atom->ntypes + 1;
   const auto level = static_cast<Lubrication>(lubrication_level);
-  bool repulsion = false;
-  for (const TypePair &tp : type_pairs) repulsion = repulsion || tp.krep > 0.0;
   // as in the one-pair loop: without lubrication or repulsion only touching pairs have forces
-  const bool touching_only = !repulsion && level == Lubrication::None;
+  const bool touching_only = !some_repulsion() && level == Lubrication::None;
 
   constexpr int QUEUE_DOUBLES = 4 * LaneQueue::NROWS * LaneQueue::CAPACITY;
   const int nqueues = ntypes1 * ntypes1;
@@ -833,7 +840,9 @@ void PairLubContact::remove_observer(LubContactObserver *observer)
 double PairLubContact::memory_usage()
 {
   const double n = atom->ntypes + 1;
-  return Pair::memory_usage() + 7.0 * n * n * sizeof(double) + n * sizeof(double);
+  return Pair::memory_usage() + 7.0 * n * n * sizeof(double) + n * sizeof(double) +
+      static_cast<double>(lane_storage.size()) * sizeof(double) +
+      static_cast<double>(lane_queues.size()) * sizeof(LaneQueue);
 }
 
 double PairLubContact::atom2cut(int i)

@@ -159,6 +159,7 @@ class PairLubContact : public Pair {
   std::vector<LaneQueue> lane_queues;    // one per ordered type pair
   std::vector<double> lane_storage;
   std::vector<double> type_radius;       // the radius of each type's atoms, if all alike
+  bool some_repulsion() const;    // some type pair has k_rep > 0
   bool one_radius_per_type();
   void prepare_lane_queues();
   template <int NEWTON_PAIR> void eval_lanes();

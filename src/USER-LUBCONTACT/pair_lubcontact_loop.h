@@ -29,8 +29,7 @@ namespace LAMMPS_NS {
 template <class V> void PairLubContact::eval_instance()
 {
   const bool tally = evflag || !active_observers.empty();
-  bool repulsion = false;
-  for (const TypePair &tp : type_pairs) repulsion = repulsion || tp.krep > 0.0;
+  const bool repulsion = some_repulsion();
   if (tally) {
     if (force->newton_pair) {
       if (repulsion) eval<V, 1, 1, 1>(); else eval<V, 1, 1, 0>();

@@ -231,53 +231,43 @@ def test_overlap_growing_past_the_limit_during_a_run_stops_it(tmp_path):
     assert "overlap between atoms" in error and "at step 1:" in error, error
 
 
-def test_non_finite_force_during_a_run_stops_it(tmp_path):
-    # a velocity made NaN after the forces of step 2 (fix external's
-    # callback): the force of step 3, which tallies nothing, is the first to see it
+def log_of_a_nan_velocity(tmp_path, commands):
+    """The log of two spheres whose first velocity Python makes NaN (no LAMMPS
+    command makes one) by the given lines of script, which also run; the run
+    must stop."""
     log = str(tmp_path / "log.lammps")
     deck = sphere_commands([dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)])
     script = "\n".join([
         "import sys, math",
         f"sys.path.insert(0, {os.path.join(REPO, 'tests', 'python')!r})",
         "from conftest import new_lammps",
-        "def poison(lmp, step, nlocal, tag, x, f):",
-        "    if step == 2:",
-        "        lmp.numpy.extract_atom('v')[0][0] = math.nan",
         f"lmp = new_lammps(extra=['-log', {log!r}])",
         f"lmp.commands_list({deck!r})",
-        "lmp.commands_list(['timestep 0.001', 'fix 1 all nve/sphere',",
-        "                   'fix 2 all external pf/callback 1 1'])",
-        "lmp.set_fix_external_callback('2', poison, lmp)",
-        "lmp.command('run 10')",
-        "print('SURVIVED', flush=True)",
-    ])
+    ] + commands + ["print('SURVIVED', flush=True)"])
     proc = subprocess.run([sys.executable, "-c", script], env=subprocess_env(),
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode != 0 and "SURVIVED" not in proc.stdout
     with open(log) as f:
-        text = f.read()
+        return f.read()
+
+
+def test_non_finite_force_during_a_run_stops_it(tmp_path):
+    # the velocity made NaN after the forces of step 2 (fix external's
+    # callback): the force of step 3, which tallies nothing, is the first to see it
+    text = log_of_a_nan_velocity(tmp_path, [
+        "def poison(lmp, step, nlocal, tag, x, f):",
+        "    if step == 2:",
+        "        lmp.numpy.extract_atom('v')[0][0] = math.nan",
+        "lmp.commands_list(['timestep 0.001', 'fix 1 all nve/sphere',",
+        "                   'fix 2 all external pf/callback 1 1'])",
+        "lmp.set_fix_external_callback('2', poison, lmp)",
+        "lmp.command('run 10')"])
     assert "pair lubcontact: non-finite force between atoms" in text, text[-1500:]
     assert "at step 3:" in text, text[-700:]
 
 
 def test_non_finite_force_stops_the_run(tmp_path):
-    # a NaN velocity (set from Python; no LAMMPS command makes one)
-    log = str(tmp_path / "log.lammps")
-    deck = sphere_commands([dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)])
-    script = "\n".join([
-        "import sys, math",
-        f"sys.path.insert(0, {os.path.join(REPO, 'tests', 'python')!r})",
-        "from conftest import new_lammps",
-        f"lmp = new_lammps(extra=['-log', {log!r}])",
-        f"lmp.commands_list({deck!r})",
-        "lmp.numpy.extract_atom('v')[0][0] = math.nan",
-        "lmp.command('run 0')",
-        "print('SURVIVED', flush=True)",
-    ])
-    proc = subprocess.run([sys.executable, "-c", script], env=subprocess_env(),
-                          capture_output=True, text=True, timeout=60)
-    assert proc.returncode != 0 and "SURVIVED" not in proc.stdout
-    with open(log) as f:
-        text = f.read()
+    text = log_of_a_nan_velocity(tmp_path, ["lmp.numpy.extract_atom('v')[0][0] = math.nan",
+                                            "lmp.command('run 0')"])
     assert "pair lubcontact: non-finite force between atoms" in text
     assert "unstable" in text

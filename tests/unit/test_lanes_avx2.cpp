@@ -7,6 +7,8 @@
 #include "lubcontact_kernels.h"
 #include "lubcontact_lanes_avx2.h"
 
+#include "unit_random.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,12 +17,6 @@
 using namespace LubContact;
 
 namespace {
-
-Vec3 random_vec3(std::mt19937 &gen, double scale)
-{
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return {u(gen), u(gen), u(gen)};
-}
 
 Lanes4 lanes_of_values(const double v[4])
 {

@@ -7,6 +7,8 @@
 #include "lubcontact_kernels.h"
 #include "lubcontact_vec3_avx2.h"
 
+#include "unit_random.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,12 +18,6 @@
 using namespace LubContact;
 
 namespace {
-
-Vec3 random_vec3(std::mt19937 &gen, double scale)
-{
-  std::uniform_real_distribution<double> u(-scale, scale);
-  return {u(gen), u(gen), u(gen)};
-}
 
 Vec3Avx2 to_avx2(const Vec3 &a)
 {

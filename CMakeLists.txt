@@ -24,15 +24,19 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 
 set(LUBCONTACT_SRC_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/USER-LUBCONTACT)
 file(GLOB LUBCONTACT_SOURCES CONFIGURE_DEPENDS ${LUBCONTACT_SRC_DIR}/*.cpp)
-# The pair loop is also built for AVX2 + FMA, on x86-64; the pair style runs
-# that build when the CPU has both (pair_style lubcontact keyword kernel).
+# The pair loop is also built for AVX2 + FMA and its lane form for AVX-512, on
+# x86-64; the pair style runs the best the CPU has (pair_style lubcontact keyword kernel).
 set(LUBCONTACT_AVX2_SOURCE ${LUBCONTACT_SRC_DIR}/pair_lubcontact_avx2.cpp)
+set(LUBCONTACT_AVX512_SOURCE ${LUBCONTACT_SRC_DIR}/pair_lubcontact_avx512.cpp)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set(LUBCONTACT_HAVE_AVX2 ON)
   set_source_files_properties(${LUBCONTACT_AVX2_SOURCE} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  # (GCC 12 warns about the undefined upper lanes inside its own AVX-512 intrinsics)
+  set_source_files_properties(${LUBCONTACT_AVX512_SOURCE} PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512dq;-Wno-maybe-uninitialized")
 else()
   set(LUBCONTACT_HAVE_AVX2 OFF)
-  list(REMOVE_ITEM LUBCONTACT_SOURCES ${LUBCONTACT_AVX2_SOURCE})
+  list(REMOVE_ITEM LUBCONTACT_SOURCES ${LUBCONTACT_AVX2_SOURCE} ${LUBCONTACT_AVX512_SOURCE})
 endif()
 
 add_library(lubcontact SHARED ${LUBCONTACT_SOURCES})

@@ -3,7 +3,8 @@
 find_package(GTest REQUIRED)
 file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 file(GLOB AVX2_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_avx2.cpp)
-list(REMOVE_ITEM UNIT_TEST_SOURCES ${AVX2_UNIT_TEST_SOURCES})
+file(GLOB AVX512_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_avx512.cpp)
+list(REMOVE_ITEM UNIT_TEST_SOURCES ${AVX2_UNIT_TEST_SOURCES} ${AVX512_UNIT_TEST_SOURCES})
 add_executable(lubcontact_unit_tests ${UNIT_TEST_SOURCES})
 target_include_directories(lubcontact_unit_tests PRIVATE ${LUBCONTACT_SRC_DIR})
 target_link_libraries(lubcontact_unit_tests PRIVATE GTest::gtest_main)
@@ -22,6 +23,17 @@ if(LUBCONTACT_HAVE_AVX2)
     target_include_directories(lubcontact_unit_tests_avx2 PRIVATE ${LUBCONTACT_SRC_DIR})
     target_link_libraries(lubcontact_unit_tests_avx2 PRIVATE GTest::gtest_main)
     gtest_discover_tests(lubcontact_unit_tests_avx2 TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+  endif()
+  # the same for the AVX-512 lanes (unit/*_avx512.cpp)
+  check_cxx_source_runs("int main() { return (__builtin_cpu_supports(\"avx512f\") &&
+                         __builtin_cpu_supports(\"avx512dq\")) ? 0 : 1; }" LUBCONTACT_CPU_RUNS_AVX512)
+  if(LUBCONTACT_CPU_RUNS_AVX2 AND LUBCONTACT_CPU_RUNS_AVX512)
+    add_executable(lubcontact_unit_tests_avx512 ${AVX512_UNIT_TEST_SOURCES})
+    target_compile_options(lubcontact_unit_tests_avx512 PRIVATE -mavx2 -mfma -mavx512f -mavx512dq
+                           -Wno-maybe-uninitialized)
+    target_include_directories(lubcontact_unit_tests_avx512 PRIVATE ${LUBCONTACT_SRC_DIR})
+    target_link_libraries(lubcontact_unit_tests_avx512 PRIVATE GTest::gtest_main)
+    gtest_discover_tests(lubcontact_unit_tests_avx512 TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
   endif()
   # the AVX2 loop's object may define, besides its loop, only functions of the
   # kernels' avx2 namespace: any other inline function compiled there for AVX2

@@ -58,7 +58,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   overlap_limit = 0.1;
   estimate_flag = 1;
   kernel = KERNEL_AUTO;
-  use_avx2 = kernel_reported = false;
+  use_avx2 = use_avx512 = kernel_reported = false;
   last_estimate = last_estimate_dt = -1.0;
 
   eta = hmin = hmax = kn = kt = mu = krep = nullptr;
@@ -142,7 +142,9 @@ void PairLubContact::compute(int eflag, int vflag)
 
   if (list->inum > 0) {
 #ifdef LUBCONTACT_HAVE_AVX2
-    if (use_avx2)
+    if (use_avx512)
+      eval_avx512();
+    else if (use_avx2)
       eval_avx2();
     else
 #endif
@@ -239,6 +241,11 @@ bool PairLubContact::one_radius_per_type()
     }
   }
   return true;
+}
+
+bool PairLubContact::lanes_apply()
+{
+  return !evflag && active_observers.empty() && one_radius_per_type();
 }
 
 /* ----------------------------------------------------------------------
@@ -388,8 +395,10 @@ void PairLubContact::settings(int narg, char **arg)
         kernel = KERNEL_GENERIC;
       else if (value == "avx2")
         kernel = KERNEL_AVX2;
+      else if (value == "avx512")
+        kernel = KERNEL_AVX512;
       else
-        error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic or avx2, not {}",
+        error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic, avx2 or avx512, not {}",
                    value);
     } else if (key == "estimate") {
       if (value != "yes" && value != "no")
@@ -511,12 +520,20 @@ void PairLubContact::init_style()
     error->all(FLERR,
                "pair_style lubcontact: kernel avx2 needs a build for x86-64 running on a CPU "
                "with AVX2 and FMA, and this is not one (use kernel auto or generic)");
-  // (kernel avx2 on a CPU without it has stopped above)
-  const bool avx2 = (kernel != KERNEL_GENERIC) && cpu_has_avx2();
-  if (comm->me == 0 && (avx2 != use_avx2 || !kernel_reported))
+  if (kernel == KERNEL_AVX512 && !cpu_has_avx512())
+    error->all(FLERR,
+               "pair_style lubcontact: kernel avx512 needs a build for x86-64 running on a CPU "
+               "with AVX-512 (F and DQ), AVX2 and FMA, and this is not one (use kernel auto, "
+               "avx2 or generic)");
+  // (a kernel asked for on a CPU without it has stopped above)
+  const bool avx512 = (kernel == KERNEL_AVX512 || kernel == KERNEL_AUTO) && cpu_has_avx512();
+  const bool avx2 = !avx512 && kernel != KERNEL_GENERIC && cpu_has_avx2();
+  if (comm->me == 0 && (avx2 != use_avx2 || avx512 != use_avx512 || !kernel_reported))
     utils::logmesg(lmp, "pair lubcontact: force loop built for {}\n",
-                   avx2 ? "AVX2 and FMA (kernel avx2)" : "any CPU (kernel generic)");
+                   avx512 ? "AVX-512, AVX2 and FMA (kernel avx512)"
+                          : (avx2 ? "AVX2 and FMA (kernel avx2)" : "any CPU (kernel generic)"));
   use_avx2 = avx2;
+  use_avx512 = avx512;
   kernel_reported = true;
 
   if (fix_history == nullptr) {
@@ -540,6 +557,16 @@ bool PairLubContact::cpu_has_avx2()
 {
 #if defined(LUBCONTACT_HAVE_AVX2)
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+bool PairLubContact::cpu_has_avx512()
+{
+#if defined(LUBCONTACT_HAVE_AVX2)
+  return cpu_has_avx2() && __builtin_cpu_supports("avx512f") &&
+      __builtin_cpu_supports("avx512dq");
 #else
   return false;
 #endif

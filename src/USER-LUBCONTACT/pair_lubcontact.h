@@ -93,7 +93,7 @@ class PairLubContact : public Pair {
   class FixNeighHistory *history_fix() const { return fix_history; }
 
   static constexpr int SIZE_HISTORY = 3;
-  enum Kernel { KERNEL_AUTO = 0, KERNEL_GENERIC, KERNEL_AVX2 };
+  enum Kernel { KERNEL_AUTO = 0, KERNEL_GENERIC, KERNEL_AVX2, KERNEL_AVX512 };
 
  protected:
   // settings
@@ -103,7 +103,7 @@ class PairLubContact : public Pair {
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last
   int kernel;               // Kernel: which build of the force loop to run
-  bool use_avx2;            // resolved at init_style
+  bool use_avx2, use_avx512;    // resolved at init_style
   bool kernel_reported;     // the log has said which loop runs
 
   // per type pair coefficients
@@ -134,6 +134,8 @@ class PairLubContact : public Pair {
   template <class V> void eval_instance();
   template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void eval();
   void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
+  void eval_avx2_one_pair();
+  void eval_avx512();    // pair_lubcontact_avx512.cpp, built on x86-64 only
 
   // The lane form of the loop (AVX2 build, passes that tally nothing, one
   // radius per type): the pairs inside the cut-off are queued by type pair,
@@ -161,10 +163,13 @@ class PairLubContact : public Pair {
   std::vector<double> type_radius;       // the radius of each type's atoms, if all alike
   bool some_repulsion() const;    // some type pair has k_rep > 0
   bool one_radius_per_type();
+  // the lane form runs on this pass: it tallies nothing, one radius per type
+  bool lanes_apply();
   void prepare_lane_queues();
-  template <int NEWTON_PAIR> void eval_lanes();
-  template <int NEWTON_PAIR> void work_lane_queue(LaneQueue &);
+  template <class L, int NEWTON_PAIR> void eval_lanes();    // pair_lubcontact_lanes.h
+  template <class L, int NEWTON_PAIR> void work_lane_queue(LaneQueue &);
   static bool cpu_has_avx2();
+  static bool cpu_has_avx512();
   void allocate();
   void order_neighbours_by_kind();
   // its scratch rows, kept between calls

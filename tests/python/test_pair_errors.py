@@ -72,7 +72,7 @@ def test_overlap_limit_not_a_number(tmp_path):
 
 def test_bad_kernel_value(tmp_path):
     check(error_of(tmp_path, pair_style="pair_style lubcontact kernel sse"),
-          "kernel must be auto, generic or avx2", "not sse")
+          "kernel must be auto, generic, avx2 or avx512", "not sse")
 
 
 def test_bad_estimate_value(tmp_path):

@@ -92,21 +92,32 @@ def test_newton_pair_off_gives_the_same_forces(packing, reference_run):
     assert_same(sheared(packing, newton="off"), reference_run)
 
 
-def cpu_has_avx2():
+def cpu_flags():
     with open("/proc/cpuinfo") as f:
-        flags = next((line.split() for line in f if line.startswith("flags")), [])
-    return "avx2" in flags and "fma" in flags
+        return set(next((line.split() for line in f if line.startswith("flags")), []))
 
 
-def test_generic_and_avx2_loops_give_the_same_forces(packing, reference_run):
-    # the reference runs kernel auto: the AVX2 loop wherever the CPU has it
-    assert_same(sheared(packing, kernel="generic"), reference_run)
+def cpu_has_avx2():
+    return {"avx2", "fma"} <= cpu_flags()
+
+
+def cpu_has_avx512():
+    return cpu_has_avx2() and {"avx512f", "avx512dq"} <= cpu_flags()
+
+
+@pytest.mark.parametrize("kernel", ["generic", "avx2"])
+def test_the_loops_of_each_build_give_the_same_forces(packing, reference_run, kernel):
+    # the reference runs kernel auto: the best build the CPU has (avx512 here
+    # when it has AVX-512, then avx2); on a CPU without AVX2 only generic runs
+    if kernel == "avx2" and not cpu_has_avx2():
+        pytest.skip("this CPU has no AVX2: kernel avx2 is an error here")
+    assert_same(sheared(packing, kernel=kernel), reference_run)
 
 
 def test_one_type_of_two_sizes_gives_the_same_forces(packing, reference_run):
-    # with every sphere in type 1 the AVX2 build runs its one-pair form (its
-    # four-pairs-at-a-time form, which the reference runs, needs one radius
-    # per type); both types have the same coefficients, so the physics is the same
+    # with every sphere in type 1 the x86-64 builds run their one-pair form
+    # (the lane forms, which the reference runs, need one radius per type);
+    # both types have the same coefficients, so the physics is the same
     one_type = ["set type 2 type 1"]
     assert_same(sheared(packing, extra=one_type), reference_run)
     assert_same(sheared(packing, extra=one_type, kernel="generic"), reference_run)
@@ -115,7 +126,8 @@ def test_one_type_of_two_sizes_gives_the_same_forces(packing, reference_run):
 def test_kernel_auto_picks_the_avx2_loop_when_the_cpu_has_it(packing, tmp_path):
     rc, screen, _ = run_deck(shear_commands(*packing) + ["run 0"], tmp_path)
     assert rc == 0, screen[-1500:]
-    want = "(kernel avx2)" if cpu_has_avx2() else "(kernel generic)"
+    want = ("(kernel avx512)" if cpu_has_avx512() else
+            "(kernel avx2)" if cpu_has_avx2() else "(kernel generic)")
     assert "pair lubcontact: force loop built for" in screen, screen[-1500:]
     assert want in screen, screen[-1500:]
 

@@ -137,12 +137,13 @@ class PairLubContact : public Pair {
   void eval_avx2_one_pair();
   void eval_avx512();    // pair_lubcontact_avx512.cpp, built on x86-64 only
 
-  // The lane form of the loop (AVX2 build, passes that tally nothing, one
-  // radius per type): the pairs inside the cut-off are queued by type pair,
-  // their rows copied into the queue, then worked on four at a time, one
-  // pair per lane of a register, and their results added to the atoms' rows.
+  // The lane form of the loop (AVX2 and AVX-512 builds, passes that tally
+  // nothing, one radius per type): the pairs inside the cut-off are queued
+  // by type pair, their rows copied into the queue, then worked on four or
+  // eight at a time, one pair per lane of a register, and their results
+  // added to the atoms' rows.
   struct LaneQueue {
-    static constexpr int CAPACITY = 16;    // pairs; a multiple of 4
+    static constexpr int CAPACITY = 16;    // pairs; a multiple of 4 and 8
     // per pair, rows of four doubles in lane_storage: x_i - x_j with its
     // squared length, v_i - v_j, a_i w_i + a_j w_j, w_i - w_j, the history;
     // the results take the first rows' places: force and torque on i, torque

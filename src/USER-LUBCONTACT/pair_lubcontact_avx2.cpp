@@ -8,11 +8,13 @@
      the generic loop's source, one pair at a time: for the passes that
      tally energy, virial or per-pair results, and when atoms of one type
      differ in radius;
-   - the lane form below for every other pass: four pairs at a time, one
-     per lane of an AVX2 register (lubcontact_lanes_avx2.h), the same
-     equations, so that a pair's long chain of square root, divisions and
-     logarithm overlaps with three others and the branches on the gap
-     become masks.
+   - the lane form (pair_lubcontact_lanes.h) for every other pass: four
+     pairs at a time, one per lane of an AVX2 register
+     (lubcontact_lanes_avx2.h), the same equations, so that a pair's long
+     chain of square root, divisions and logarithm overlaps with three
+     others and the branches on the gap become masks.
+   eval_avx2_one_pair() is also what the AVX-512 build runs for its
+   tallying passes.
 ------------------------------------------------------------------------- */
 
 // the kernels' functions get their own symbols here (see lubcontact_kernels.h)

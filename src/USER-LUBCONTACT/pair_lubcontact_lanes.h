@@ -25,8 +25,8 @@ namespace LAMMPS_NS {
    v_i - v_j, omega, history) are written into its type pair's queue
    without a branch: every neighbour is written, and the queue's count
    moves on only for those inside the cut-off.  A full queue (and at the
-   end every queue) is worked on four pairs at a time, and the results of
-   each four are added to the atoms' rows pair by pair.
+   end every queue) is worked on L::WIDTH pairs at a time, and the results
+   of each register's pairs are added to the atoms' rows pair by pair.
 ------------------------------------------------------------------------- */
 
 template <class L, int NEWTON_PAIR> void PairLubContact::eval_lanes()

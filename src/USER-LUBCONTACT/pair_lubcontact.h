@@ -167,7 +167,8 @@ class PairLubContact : public Pair {
   // the lane form runs on this pass: it tallies nothing, one radius per type
   bool lanes_apply();
   void prepare_lane_queues();
-  template <class L, int NEWTON_PAIR> void eval_lanes();    // pair_lubcontact_lanes.h
+  template <class L> void eval_lane_form();    // pair_lubcontact_lanes.h
+  template <class L, int NEWTON_PAIR> void eval_lanes();
   template <class L, int NEWTON_PAIR> void work_lane_queue(LaneQueue &);
   static bool cpu_has_avx2();
   static bool cpu_has_avx512();

@@ -36,13 +36,5 @@ void PairLubContact::eval_avx2_one_pair()
 
 void PairLubContact::eval_avx2()
 {
-  if (!lanes_apply()) {
-    eval_avx2_one_pair();
-    return;
-  }
-  if (force->newton_pair)
-    eval_lanes<LubContact::Lanes4, 1>();
-  else
-    eval_lanes<LubContact::Lanes4, 0>();
+  eval_lane_form<LubContact::Lanes4>();
 }
-

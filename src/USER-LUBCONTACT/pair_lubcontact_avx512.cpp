@@ -22,12 +22,5 @@ using namespace LAMMPS_NS;
 
 void PairLubContact::eval_avx512()
 {
-  if (!lanes_apply()) {
-    eval_avx2_one_pair();
-    return;
-  }
-  if (force->newton_pair)
-    eval_lanes<LubContact::Lanes8, 1>();
-  else
-    eval_lanes<LubContact::Lanes8, 0>();
+  eval_lane_form<LubContact::Lanes8>();
 }

@@ -29,6 +29,19 @@ namespace LAMMPS_NS {
    of each register's pairs are added to the atoms' rows pair by pair.
 ------------------------------------------------------------------------- */
 
+// the lane form where it applies (see lanes_apply), else the AVX2 one-pair loop
+template <class L> void PairLubContact::eval_lane_form()
+{
+  if (!lanes_apply()) {
+    eval_avx2_one_pair();
+    return;
+  }
+  if (force->newton_pair)
+    eval_lanes<L, 1>();
+  else
+    eval_lanes<L, 0>();
+}
+
 template <class L, int NEWTON_PAIR> void PairLubContact::eval_lanes()
 {
   using namespace LubContact;
@@ -129,12 +142,14 @@ template <class L, int NEWTON_PAIR> void PairLubContact::work_lane_queue(LaneQue
   double *const rows = q.rows;
 
   for (int b = 0; b < WIDTH * nblocks; b += WIDTH) {
+    // (the null fourth-lane pointer picks the transpose for L)
+    auto lanes_of_rows = [&](int row, L *w) { return rows_to_lanes(rows + LaneQueue::offset(row, b), w); };
     LanePairsOf<L> pairs;
-    pairs.del = rows_to_lanes(rows + LaneQueue::offset(LaneQueue::DEL, b), &pairs.rsq);
-    pairs.vr = rows_to_lanes(rows + LaneQueue::offset(LaneQueue::VR, b), static_cast<L *>(nullptr));
-    pairs.wsum = rows_to_lanes(rows + LaneQueue::offset(LaneQueue::WSUM, b), static_cast<L *>(nullptr));
-    pairs.dw = rows_to_lanes(rows + LaneQueue::offset(LaneQueue::DW, b), static_cast<L *>(nullptr));
-    pairs.history = rows_to_lanes(rows + LaneQueue::offset(LaneQueue::U, b), static_cast<L *>(nullptr));
+    pairs.del = lanes_of_rows(LaneQueue::DEL, &pairs.rsq);
+    pairs.vr = lanes_of_rows(LaneQueue::VR, nullptr);
+    pairs.wsum = lanes_of_rows(LaneQueue::WSUM, nullptr);
+    pairs.dw = lanes_of_rows(LaneQueue::DW, nullptr);
+    pairs.history = lanes_of_rows(LaneQueue::U, nullptr);
     const LanePairResultsOf<L> out = lane_pair_forces(pairs, model);
     if (any(out.too_deep)) {
       const int lane = __builtin_ctz(lanes_of(out.too_deep));

@@ -11,8 +11,9 @@ target_link_libraries(lubcontact_unit_tests PRIVATE GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(lubcontact_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
-# The AVX2 3-vectors and lanes (unit/*_avx2.cpp), in an executable of their own built for AVX2 (nothing
-# else in it may run on a CPU without), where this machine can run it.
+# The AVX2 3-vectors and lanes (unit/*_avx2.cpp), in an executable of their
+# own built for AVX2 (nothing else in it may run on a CPU without), where
+# this machine can run it.
 if(LUBCONTACT_HAVE_AVX2)
   include(CheckCXXSourceRuns)
   check_cxx_source_runs("int main() { return (__builtin_cpu_supports(\"avx2\") &&
@@ -35,9 +36,9 @@ if(LUBCONTACT_HAVE_AVX2)
     target_link_libraries(lubcontact_unit_tests_avx512 PRIVATE GTest::gtest_main)
     gtest_discover_tests(lubcontact_unit_tests_avx512 TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
   endif()
-  # the AVX2 loop's object may define, besides its loop, only functions of the
-  # kernels' avx2 namespace: any other inline function compiled there for AVX2
-  # could be the copy the linker keeps for the generic code too
+  # the AVX2 and AVX-512 loops' objects may define, besides their loops, only
+  # functions of the kernels' avx2/avx512 namespaces: any other inline function
+  # compiled there could be the copy the linker keeps for the generic code too
   add_test(NAME build.avx2_object_symbols
            COMMAND sh ${CMAKE_SOURCE_DIR}/tools/check-avx2-symbols "$<TARGET_OBJECTS:lubcontact>")
 endif()

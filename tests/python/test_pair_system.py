@@ -123,7 +123,7 @@ def test_one_type_of_two_sizes_gives_the_same_forces(packing, reference_run):
     assert_same(sheared(packing, extra=one_type, kernel="generic"), reference_run)
 
 
-def test_kernel_auto_picks_the_avx2_loop_when_the_cpu_has_it(packing, tmp_path):
+def test_kernel_auto_picks_the_best_build_the_cpu_has(packing, tmp_path):
     rc, screen, _ = run_deck(shear_commands(*packing) + ["run 0"], tmp_path)
     assert rc == 0, screen[-1500:]
     want = ("(kernel avx512)" if cpu_has_avx512() else

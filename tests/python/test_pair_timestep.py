@@ -221,7 +221,7 @@ def test_overlap_beyond_the_limit_stops_the_run(tmp_path, limit, stops):
 
 def test_overlap_growing_past_the_limit_during_a_run_stops_it(tmp_path):
     # overlap 0.09 of the diameter, closing at 40: past 0.1 at step 1, a step
-    # that tallies nothing (so the AVX2 build meets it in its four-pair form)
+    # that tallies nothing (so the x86-64 builds meet it in their lane form)
     spheres = [dict(x=(0.0, 0.0, 0.0), d=1.0, v=(20.0, 0.0, 0.0)),
                dict(x=(0.91, 0.0, 0.0), d=1.0, v=(-20.0, 0.0, 0.0))]
     deck = sphere_commands(spheres) + ["timestep 0.001", "fix 1 all nve/sphere", "run 10"]

@@ -43,6 +43,7 @@ def test_launcher_help_lists_package_styles():
     out = subprocess.run([launcher(), "-h"], env=subprocess_env(), capture_output=True, text=True,
                          check=True).stdout
     assert "LubContact styles: pair lubcontact" in out
+    assert "fix lubcontact/drag" in out
     pair_section = out[out.index("Pair styles:"):]
     assert "lubcontact" in pair_section.split("Bond styles:")[0]
     assert "lubricate/poly" in pair_section    # the stock styles are listed too

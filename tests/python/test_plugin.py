@@ -31,7 +31,8 @@ def run_with_plugin(lmp, tmp_path, nprocs=1):
     deck.write_text(f"plugin load {lubcontact.library_path()}\n"
                     "plugin list\n"
                     f"include {os.path.join(EXAMPLES, 'shear', 'in.shear')}\n")
-    cmd = [lmp, "-nocite", "-in", str(deck), "-log", "none", "-var", "strain", "0.002"]
+    cmd = [lmp, "-nocite", "-in", str(deck), "-log", "none", "-var", "strain", "0.002",
+           "-var", "drag_scale", "1"]
     if nprocs > 1:
         cmd = ["mpirun", "-np", str(nprocs)] + cmd
     return subprocess.run(cmd, cwd=os.path.join(EXAMPLES, "shear"), env=subprocess_env(),
@@ -57,6 +58,7 @@ def test_plugin_load_in_stock_lmp_runs_the_shear_example(tmp_path, nprocs):
     assert "Loading plugin: LubContact pair style lubcontact" in out
     assert "compute style plugin lubcontact/stress" in out
     assert "compute style plugin lubcontact/micro" in out
+    assert "fix style plugin lubcontact/drag" in out
     assert f"on {nprocs} procs for 200 steps with 200 atoms" in out
     assert "pair lubcontact: estimated largest stable timestep" in out
 
@@ -71,6 +73,7 @@ def test_plugin_load_in_a_plain_python_instance():
     assert plain.has_style("pair", "lubcontact")
     assert plain.has_style("compute", "lubcontact/stress")
     assert plain.has_style("compute", "lubcontact/micro")
+    assert plain.has_style("fix", "lubcontact/drag")
     os.chdir(os.path.join(EXAMPLES, "shear"))
     plain.command("variable strain index 0.002")
     plain.file("in.shear")

@@ -1,0 +1,322 @@
+/* ----------------------------------------------------------------------
+   LubContact package: fix lubcontact/drag
+------------------------------------------------------------------------- */
+
+#include "fix_lubcontact_drag.h"
+
+#include "lubcontact_drag.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "memory.h"
+#include "pair.h"
+#include "respa.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+// moment of inertia of a solid sphere over m a^2, as fix nve/sphere assumes
+constexpr double SPHERE_INERTIA = 0.4;
+// below a tenth of the critical timestep the explicit decay of the velocity,
+// (1 - dt/tau) per step, stays within a few per cent of exp(-dt/tau)
+constexpr double ACCURATE_FRACTION = 0.1;
+}    // namespace
+
+FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), eta_given(-1.0), eta(0.0), scale(1.0), scale_ivar(-1), rotation(true),
+    origin(Origin::Lower), nlevels_respa(0), critical_dt(INFINITY), power_local(0.0), power_total(0.0),
+    power_summed(false), nmax(0), drag(nullptr), pair_eta(nullptr)
+{
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 2 > narg) error->all(FLERR, "fix lubcontact/drag: keyword {} needs a value", key);
+    const std::string value = arg[iarg + 1];
+    if (key == "eta") {
+      if (value != "pair") {
+        eta_given = utils::numeric(FLERR, value.c_str(), false, lmp);
+        if (!std::isfinite(eta_given) || eta_given <= 0.0)
+          error->all(FLERR,
+                     "fix lubcontact/drag: eta must be a finite number > 0 or 'pair', not {}",
+                     value);
+      }
+    } else if (key == "scale") {
+      if (value.compare(0, 2, "v_") == 0) {
+        scale_var = value.substr(2);
+      } else {
+        scale = utils::numeric(FLERR, value.c_str(), false, lmp);
+        if (!std::isfinite(scale) || scale < 0.0)
+          error->all(FLERR,
+                     "fix lubcontact/drag: scale must be a finite number >= 0 or v_name, not {}",
+                     value);
+      }
+    } else if (key == "rotation") {
+      if (value != "yes" && value != "no")
+        error->all(FLERR, "fix lubcontact/drag: rotation must be yes or no, not {}", value);
+      rotation = (value == "yes");
+    } else if (key == "origin") {
+      if (value != "lower" && value != "center")
+        error->all(FLERR, "fix lubcontact/drag: origin must be lower or center, not {}", value);
+      origin = (value == "lower") ? Origin::Lower : Origin::Center;
+    } else {
+      error->all(FLERR,
+                 "fix lubcontact/drag: unknown keyword {} (expected eta, scale, rotation or origin)",
+                 key);
+    }
+    iarg += 2;
+  }
+
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "fix lubcontact/drag requires atom_style sphere (per-atom radius, rmass, omega and "
+               "torque)");
+
+  scalar_flag = 1;
+  extscalar = 1;
+  global_freq = 1;
+  peratom_flag = 1;
+  size_peratom_cols = 6;
+  peratom_freq = 1;
+  restart_global = 1;
+  respa_level_support = 0;
+}
+
+FixLubContactDrag::~FixLubContactDrag()
+{
+  memory->destroy(drag);
+}
+
+int FixLubContactDrag::setmask()
+{
+  return POST_FORCE | POST_FORCE_RESPA;
+}
+
+void FixLubContactDrag::init()
+{
+  if (!scale_var.empty()) {
+    scale_ivar = input->variable->find(scale_var.c_str());
+    if (scale_ivar < 0)
+      error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) does not exist",
+                 scale_var);
+    if (!input->variable->equalstyle(scale_ivar))
+      error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) must be equal-style",
+                 scale_var);
+  }
+  // without remap v an atom that crosses a moving boundary keeps the flow
+  // velocity of the side it left, and the drag would pull it back
+  if (domain->deform_flag && !domain->deform_vremap)
+    error->all(FLERR,
+               "fix lubcontact/drag: fix deform must use 'remap v' (the drag is taken against "
+               "the flow velocity of where each atom is)");
+  resolve_eta();
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    nlevels_respa = ((Respa *) update->integrate)->nlevels;
+}
+
+// The fluid viscosity: the eta keyword's, or the one eta of pair lubcontact.
+void FixLubContactDrag::resolve_eta()
+{
+  pair_eta = nullptr;
+  if (eta_given > 0.0) {
+    eta = eta_given;
+    return;
+  }
+  Pair *pair = force->pair_match("lubcontact", 1);
+  int dim = 0;
+  pair_eta = pair ? (double **) pair->extract("eta", dim) : nullptr;
+  if (!pair_eta)
+    error->all(FLERR,
+               "fix lubcontact/drag: without the eta keyword the viscosity is pair lubcontact's, "
+               "and there is no pair lubcontact: give 'eta VALUE'");
+  eta = pair_eta[1][1];
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (pair_eta[i][j] != eta)
+        error->all(FLERR,
+                   "fix lubcontact/drag: pair lubcontact's eta differs between type pairs (1 1: "
+                   "{}, {} {}: {}), so it names no one fluid viscosity: give 'eta VALUE'",
+                   eta, i, j, pair_eta[i][j]);
+}
+
+void FixLubContactDrag::setup(int vflag)
+{
+  // the smallest critical timestep of the explicit drag over the group, at scale 1
+  double local = INFINITY;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || atom->rmass[i] <= 0.0) continue;
+    const double a = atom->radius[i], m = atom->rmass[i];
+    using namespace LubContact;
+    local = MIN(local, critical_timestep(m, 0.0, translational_drag_coefficient(eta, a)));
+    if (rotation)
+      local = MIN(local, critical_timestep(SPHERE_INERTIA * m * a * a, 0.0,
+                                           rotational_drag_coefficient(eta, a)));
+  }
+  MPI_Allreduce(&local, &critical_dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  const double limit = critical_dt / current_scale();
+  if (update->dt > ACCURATE_FRACTION * limit && update->dt < limit && comm->me == 0)
+    error->warning(FLERR,
+                   "fix lubcontact/drag: the timestep {} is more than a tenth of the drag's "
+                   "critical timestep {}, so the drag's decay is integrated inaccurately: "
+                   "reduce the timestep",
+                   update->dt, limit);
+
+  if (utils::strmatch(update->integrate_style, "^verlet")) {
+    post_force(vflag);
+  } else {
+    auto respa = (Respa *) update->integrate;
+    respa->copy_flevel_f(nlevels_respa - 1);
+    post_force_respa(vflag, nlevels_respa - 1, 0);
+    respa->copy_f_flevel(nlevels_respa - 1);
+  }
+}
+
+double FixLubContactDrag::current_scale()
+{
+  if (scale_ivar < 0) return scale;
+  const double value = input->variable->compute_equal(scale_ivar);
+  if (!std::isfinite(value) || value < 0.0)
+    error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) is {}, not a finite number >= 0",
+               scale_var, value);
+  return value;
+}
+
+void FixLubContactDrag::check_stability(double scale_now)
+{
+  const double limit = critical_dt / scale_now;
+  if (update->dt >= limit)
+    error->all(FLERR,
+               "fix lubcontact/drag: the timestep {} is above the drag's critical timestep {} "
+               "(twice the fastest drag relaxation time), so the integration is unstable: reduce "
+               "the timestep below {} or the scale",
+               update->dt, limit, ACCURATE_FRACTION * limit);
+}
+
+void FixLubContactDrag::post_force(int /*vflag*/)
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(drag);
+    memory->create(drag, nmax, 6, "lubcontact/drag:drag");
+    array_atom = drag;
+  }
+  if (pair_eta) eta = pair_eta[1][1];    // fix adapt may change it
+  const double scale_now = current_scale();
+  check_stability(scale_now);
+  const double eta_scaled = scale_now * eta;
+
+  // the affine flow of the box: zero at its lower corner plus the rate of
+  // that corner (LAMMPS's own streaming velocity), or zero at its centre
+  const double *h = domain->h;
+  double x0[3], u0[3];
+  if (origin == Origin::Lower) {
+    for (int k = 0; k < 3; k++) {
+      x0[k] = domain->boxlo[k];
+      u0[k] = domain->h_ratelo[k];
+    }
+  } else {
+    x0[0] = domain->boxlo[0] + 0.5 * (h[0] + h[5] + h[4]);
+    x0[1] = domain->boxlo[1] + 0.5 * (h[1] + h[3]);
+    x0[2] = domain->boxlo[2] + 0.5 * h[2];
+    u0[0] = u0[1] = u0[2] = 0.0;
+  }
+  const LubContact::ImposedFlow flow = LubContact::box_flow(domain->h_inv, domain->h_rate, x0, u0);
+  double spin[3];
+  LubContact::flow_spin(flow, spin);
+
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  power_local = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) {
+      for (int k = 0; k < 6; k++) drag[i][k] = 0.0;
+      continue;
+    }
+    double u[3];
+    LubContact::flow_velocity(flow, x[i], u);
+    const LubContact::SphereDrag d =
+        LubContact::stokes_drag(eta_scaled, radius[i], v[i], omega[i], u, spin, rotation);
+    for (int k = 0; k < 3; k++) {
+      f[i][k] += d.force[k];
+      torque[i][k] += d.torque[k];
+      drag[i][k] = d.force[k];
+      drag[i][3 + k] = d.torque[k];
+    }
+    power_local += d.power;
+  }
+  power_summed = false;
+}
+
+void FixLubContactDrag::post_force_respa(int vflag, int ilevel, int /*iloop*/)
+{
+  if (ilevel == nlevels_respa - 1) post_force(vflag);
+}
+
+// Power the drag dissipates, summed over the group.
+double FixLubContactDrag::compute_scalar()
+{
+  if (!power_summed) {
+    MPI_Allreduce(&power_local, &power_total, 1, MPI_DOUBLE, MPI_SUM, world);
+    power_summed = true;
+  }
+  return power_total;
+}
+
+/* The settings go into restart files so that a run continued with other
+   ones says so; the fix has no other state. */
+
+namespace {
+enum RestartEntry { R_ETA = 0, R_SCALE, R_SCALE_IS_VARIABLE, R_ROTATION, R_ORIGIN, NRESTART };
+}
+
+void FixLubContactDrag::write_restart(FILE *fp)
+{
+  const double list[NRESTART] = {eta_given, scale, scale_var.empty() ? 0.0 : 1.0,
+                                 rotation ? 1.0 : 0.0, origin == Origin::Lower ? 0.0 : 1.0};
+  if (comm->me == 0) {
+    const int size = NRESTART * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), NRESTART, fp);
+  }
+}
+
+void FixLubContactDrag::restart(char *buf)
+{
+  const double *list = (const double *) buf;
+  const bool same = list[R_ETA] == eta_given && list[R_SCALE] == scale &&
+      (list[R_SCALE_IS_VARIABLE] != 0.0) == !scale_var.empty() &&
+      (list[R_ROTATION] != 0.0) == rotation && (list[R_ORIGIN] != 0.0) == (origin == Origin::Center);
+  if (!same && comm->me == 0)
+    error->warning(FLERR,
+                   "fix lubcontact/drag {}: settings differ from those in the restart file (eta "
+                   "{}, scale {}{}, rotation {}, origin {}); the new ones apply",
+                   id, list[R_ETA] < 0.0 ? std::string("pair") : std::to_string(list[R_ETA]),
+                   list[R_SCALE], list[R_SCALE_IS_VARIABLE] != 0.0 ? " (a variable)" : "",
+                   list[R_ROTATION] != 0.0 ? "yes" : "no",
+                   list[R_ORIGIN] != 0.0 ? "center" : "lower");
+}
+
+void *FixLubContactDrag::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "eta") == 0) return &eta;
+  if (strcmp(name, "scale") == 0) return &scale;
+  return nullptr;
+}
+
+double FixLubContactDrag::memory_usage()
+{
+  return 6.0 * nmax * sizeof(double);
+}

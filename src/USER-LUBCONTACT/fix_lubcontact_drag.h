@@ -1,0 +1,67 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LubContact package: fix lubcontact/drag
+
+   Stokes drag of each sphere against the affine flow imposed by the
+   deforming box (fix deform ... remap v): F = -6 pi eta a (v - u(x)),
+   T = -8 pi eta a^3 (w - Omega).  The physics is lubcontact_drag.h; this
+   class reads the box, the atoms and the settings.  See
+   docs/fix_lubcontact_drag.rst.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(lubcontact/drag,FixLubContactDrag);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_LUBCONTACT_DRAG_H
+#define LMP_FIX_LUBCONTACT_DRAG_H
+
+#include "fix.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class FixLubContactDrag : public Fix {
+ public:
+  FixLubContactDrag(class LAMMPS *, int, char **);
+  ~FixLubContactDrag() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void post_force_respa(int, int, int) override;
+  double compute_scalar() override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  enum class Origin { Lower, Center };
+
+ private:
+  double eta_given;          // the eta keyword's value; < 0: the pair style's
+  double eta;                // the fluid viscosity in use
+  double scale;              // multiplies force and torque
+  std::string scale_var;     // equal-style variable giving the scale, if any
+  int scale_ivar;
+  bool rotation;
+  Origin origin;
+  int nlevels_respa;
+  double critical_dt;        // smallest stable timestep of the group's drag at scale 1
+  double power_local, power_total;
+  bool power_summed;
+  int nmax;
+  double **drag;             // per atom: force and torque of the drag
+  double **pair_eta;         // pair lubcontact's eta, when the viscosity is its
+
+  double current_scale();
+  void resolve_eta();
+  void check_stability(double scale_now);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

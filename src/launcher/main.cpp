@@ -5,13 +5,16 @@
 
 #include "lubcontact_register.h"
 
+#include "exceptions.h"
 #include "input.h"
 #include "lammps.h"
 
 #include <mpi.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -55,13 +58,26 @@ int main(int argc, char **argv)
   MPI_Init(&argc, &argv);
   bool help = false;
   for (int i = 1; i < argc; i++) help = help || is_help_flag(argv[i]);
-  if (help) {
-    print_help(argc, argv);
-  } else {
-    LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
-    lubcontact_register(lmp);
-    lmp->input->file();
-    delete lmp;
+  // A LAMMPS built with exceptions (every release since 2023) throws from
+  // its error calls, after printing the message; end as lmp does then.
+  try {
+    if (help) {
+      print_help(argc, argv);
+    } else {
+      LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
+      lubcontact_register(lmp);
+      lmp->input->file();
+      delete lmp;
+    }
+  } catch (LAMMPSAbortException &) {     // one rank stopped: take the others down
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  } catch (LAMMPSException &) {          // every rank stopped together
+    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Finalize();
+    return 1;
+  } catch (std::exception &e) {
+    std::fprintf(stderr, "lmp_lubcontact: stopped by an exception: %s\n", e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
   MPI_Barrier(MPI_COMM_WORLD);
   MPI_Finalize();

@@ -4,6 +4,7 @@ affine flow of the deforming box."""
 
 import math
 import os
+import re
 
 import numpy as np
 import pytest
@@ -245,24 +246,27 @@ def test_inaccurate_timestep_warns(tmp_path):
     assert "WARNING: fix lubcontact/drag: the timestep 0.001 is more than a tenth" in screen
 
 
+# (LAMMPS 4Feb2025's utils::numeric itself refuses a literal that overflows)
+OVERFLOW = r"|Floating point number {} in input script or data file is out of range"
 BAD_FIX_ARGUMENTS = [
-    ("eta", "fix lubcontact/drag: keyword eta needs a value"),
-    ("eta -1", "eta must be a finite number > 0 or 'pair', not -1"),
-    ("eta 0", "eta must be a finite number > 0 or 'pair', not 0"),
-    ("eta 1e400", "eta must be a finite number > 0 or 'pair', not 1e400"),
-    ("eta thick", "Expected floating point parameter instead of 'thick'"),
-    ("scale -0.5", "scale must be a finite number >= 0 or v_name, not -0.5"),
-    ("scale 1e999", "scale must be a finite number >= 0 or v_name, not 1e999"),
-    ("scale v_missing", "fix lubcontact/drag: variable missing (keyword scale) does not exist"),
-    ("rotation maybe", "rotation must be yes or no, not maybe"),
-    ("origin middle", "origin must be lower or center, not middle"),
-    ("drag 2", "unknown keyword drag (expected eta, scale, rotation or origin)"),
+    ("eta", r"fix lubcontact/drag: keyword eta needs a value"),
+    ("eta -1", r"eta must be a finite number > 0 or 'pair', not -1"),
+    ("eta 0", r"eta must be a finite number > 0 or 'pair', not 0"),
+    ("eta 1e400", r"eta must be a finite number > 0 or 'pair', not 1e400" + OVERFLOW.format("1e400")),
+    ("eta thick", r"Expected floating point parameter instead of 'thick'"),
+    ("scale -0.5", r"scale must be a finite number >= 0 or v_name, not -0.5"),
+    ("scale 1e999", r"scale must be a finite number >= 0 or v_name, not 1e999" + OVERFLOW.format("1e999")),
+    ("scale v_missing", r"fix lubcontact/drag: variable missing \(keyword scale\) does not exist"),
+    ("rotation maybe", r"rotation must be yes or no, not maybe"),
+    ("origin middle", r"origin must be lower or center, not middle"),
+    ("drag 2", r"unknown keyword drag \(expected eta, scale, rotation or origin\)"),
 ]
 
 
 @pytest.mark.parametrize("args,expected", BAD_FIX_ARGUMENTS)
 def test_bad_arguments(tmp_path, args, expected):
-    assert expected in screen_error(tmp_path, one_sphere(fix=args) + ["run 0"])
+    message = screen_error(tmp_path, one_sphere(fix=args) + ["run 0"])
+    assert re.search(expected, message), message
 
 
 def test_scale_variable_must_be_equal_style(tmp_path):

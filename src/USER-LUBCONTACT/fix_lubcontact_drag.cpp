@@ -34,8 +34,8 @@ constexpr double ACCURATE_FRACTION = 0.1;
 
 FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta_given(-1.0), eta(0.0), scale(1.0), scale_ivar(-1), rotation(true),
-    origin(Origin::Lower), nlevels_respa(0), critical_dt(INFINITY), power_local(0.0), power_total(0.0),
-    power_summed(false), nmax(0), drag(nullptr), pair_eta(nullptr)
+    origin(Origin::Lower), nlevels_respa(0), unit_critical_dt(INFINITY), power_local(0.0),
+    power_total(0.0), power_summed(false), nmax(0), drag(nullptr), pair_eta(nullptr)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -70,7 +70,8 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
       origin = (value == "lower") ? Origin::Lower : Origin::Center;
     } else {
       error->all(FLERR,
-                 "fix lubcontact/drag: unknown keyword {} (expected eta, scale, rotation or origin)",
+                 "fix lubcontact/drag: unknown keyword {} (expected eta, scale, rotation or "
+                 "origin)",
                  key);
     }
     iarg += 2;
@@ -150,19 +151,20 @@ void FixLubContactDrag::resolve_eta()
 
 void FixLubContactDrag::setup(int vflag)
 {
-  // the smallest critical timestep of the explicit drag over the group, at scale 1
+  // the smallest critical timestep of the explicit drag over the group, for
+  // eta * scale = 1 (it is inversely proportional to both)
   double local = INFINITY;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || atom->rmass[i] <= 0.0) continue;
     const double a = atom->radius[i], m = atom->rmass[i];
     using namespace LubContact;
-    local = MIN(local, critical_timestep(m, 0.0, translational_drag_coefficient(eta, a)));
+    local = MIN(local, critical_timestep(m, 0.0, translational_drag_coefficient(1.0, a)));
     if (rotation)
       local = MIN(local, critical_timestep(SPHERE_INERTIA * m * a * a, 0.0,
-                                           rotational_drag_coefficient(eta, a)));
+                                           rotational_drag_coefficient(1.0, a)));
   }
-  MPI_Allreduce(&local, &critical_dt, 1, MPI_DOUBLE, MPI_MIN, world);
-  const double limit = critical_dt / current_scale();
+  MPI_Allreduce(&local, &unit_critical_dt, 1, MPI_DOUBLE, MPI_MIN, world);
+  const double limit = unit_critical_dt / (eta * current_scale());
   if (update->dt > ACCURATE_FRACTION * limit && update->dt < limit && comm->me == 0)
     error->warning(FLERR,
                    "fix lubcontact/drag: the timestep {} is more than a tenth of the drag's "
@@ -185,14 +187,15 @@ double FixLubContactDrag::current_scale()
   if (scale_ivar < 0) return scale;
   const double value = input->variable->compute_equal(scale_ivar);
   if (!std::isfinite(value) || value < 0.0)
-    error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) is {}, not a finite number >= 0",
+    error->all(FLERR,
+               "fix lubcontact/drag: variable {} (keyword scale) is {}, not a finite number >= 0",
                scale_var, value);
   return value;
 }
 
-void FixLubContactDrag::check_stability(double scale_now)
+void FixLubContactDrag::check_stability(double eta_scaled)
 {
-  const double limit = critical_dt / scale_now;
+  const double limit = unit_critical_dt / eta_scaled;
   if (update->dt >= limit)
     error->all(FLERR,
                "fix lubcontact/drag: the timestep {} is above the drag's critical timestep {} "
@@ -210,9 +213,8 @@ void FixLubContactDrag::post_force(int /*vflag*/)
     array_atom = drag;
   }
   if (pair_eta) eta = pair_eta[1][1];    // fix adapt may change it
-  const double scale_now = current_scale();
-  check_stability(scale_now);
-  const double eta_scaled = scale_now * eta;
+  const double eta_scaled = current_scale() * eta;
+  check_stability(eta_scaled);
 
   // the affine flow of the box: zero at its lower corner plus the rate of
   // that corner (LAMMPS's own streaming velocity), or zero at its centre
@@ -297,7 +299,8 @@ void FixLubContactDrag::restart(char *buf)
   const double *list = (const double *) buf;
   const bool same = list[R_ETA] == eta_given && list[R_SCALE] == scale &&
       (list[R_SCALE_IS_VARIABLE] != 0.0) == !scale_var.empty() &&
-      (list[R_ROTATION] != 0.0) == rotation && (list[R_ORIGIN] != 0.0) == (origin == Origin::Center);
+      (list[R_ROTATION] != 0.0) == rotation &&
+      (list[R_ORIGIN] != 0.0) == (origin == Origin::Center);
   if (!same && comm->me == 0)
     error->warning(FLERR,
                    "fix lubcontact/drag {}: settings differ from those in the restart file (eta "

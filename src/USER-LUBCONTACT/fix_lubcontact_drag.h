@@ -49,7 +49,7 @@ class FixLubContactDrag : public Fix {
   bool rotation;
   Origin origin;
   int nlevels_respa;
-  double critical_dt;        // smallest stable timestep of the group's drag at scale 1
+  double unit_critical_dt;   // smallest stable timestep of the group's drag, times eta * scale
   double power_local, power_total;
   bool power_summed;
   int nmax;
@@ -58,7 +58,7 @@ class FixLubContactDrag : public Fix {
 
   double current_scale();
   void resolve_eta();
-  void check_stability(double scale_now);
+  void check_stability(double eta_scaled);
 };
 
 }    // namespace LAMMPS_NS

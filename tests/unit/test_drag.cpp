@@ -112,7 +112,8 @@ TEST(BoxFlow, ImagesDifferByTheRateOfTheBoxVectors)
   const double x[3] = {1.0, 2.0, 3.0};
   // box vectors b (columns of H) and their rates
   const double b[3][3] = {{h[0], 0, 0}, {h[5], h[1], 0}, {h[4], h[3], h[2]}};
-  const double bdot[3][3] = {{h_rate[0], 0, 0}, {h_rate[5], h_rate[1], 0}, {h_rate[4], h_rate[3], h_rate[2]}};
+  const double bdot[3][3] = {
+      {h_rate[0], 0, 0}, {h_rate[5], h_rate[1], 0}, {h_rate[4], h_rate[3], h_rate[2]}};
   double u[3];
   flow_velocity(flow, x, u);
   for (int v = 0; v < 3; v++) {

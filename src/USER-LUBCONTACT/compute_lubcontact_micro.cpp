@@ -5,43 +5,49 @@
 #include "compute_lubcontact_micro.h"
 
 #include "error.h"
+#include "lubcontact_checks.h"
 #include "group.h"
 #include "memory.h"
 #include "update.h"
 
 #include <Eigen/Eigenvalues>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <string>
 
 using namespace LAMMPS_NS;
 
+static const char *const WHERE = "compute lubcontact/micro";
+
 ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg) :
     ComputeLubContact(lmp, narg, arg), fc_min(0.0), nbins(0), pdf_lo(0.0), pdf_hi(0.0),
     pdf(nullptr), array_step(-1)
 {
+  using namespace LubContact;    // the argument checks
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key == "fc_min") {
       if (iarg + 2 > narg)
         error->all(FLERR, "compute lubcontact/micro: keyword fc_min needs a force value");
-      fc_min = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (fc_min < 0.0)
-        error->all(FLERR, "compute lubcontact/micro: fc_min must be >= 0, got {}", fc_min);
+      fc_min = numeric_argument(error, FLERR, WHERE, "fc_min", arg[iarg + 1], at_least(0.0));
       iarg += 2;
     } else if (key == "pdf") {
       if (iarg + 4 > narg)
         error->all(FLERR, "compute lubcontact/micro: keyword pdf needs h_lo h_hi nbins");
-      pdf_lo = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      pdf_hi = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      nbins = utils::inumeric(FLERR, arg[iarg + 3], false, lmp);
+      pdf_lo = numeric_argument(error, FLERR, WHERE, "pdf h_lo", arg[iarg + 1],
+                                any_number());
+      pdf_hi = numeric_argument(error, FLERR, WHERE, "pdf h_hi", arg[iarg + 2],
+                                any_number());
+      nbins = static_cast<int>(numeric_argument(error, FLERR, WHERE, "pdf nbins", arg[iarg + 3],
+                                                integer_in(1.0, INT_MAX)));
       if (pdf_hi <= pdf_lo)
-        error->all(FLERR, "compute lubcontact/micro: pdf h_hi ({}) must be larger than h_lo ({})",
-                   pdf_hi, pdf_lo);
-      if (nbins < 1)
-        error->all(FLERR, "compute lubcontact/micro: pdf nbins must be >= 1, got {}", nbins);
+        error->all(FLERR, "{}: pdf h_hi ({}) must be larger than h_lo ({})", WHERE, pdf_hi,
+                   pdf_lo);
+      // the bin width, which the bin centres and the density divide by
+      check_range(error, FLERR, WHERE, "pdf h_hi - h_lo", pdf_hi - pdf_lo, above(0.0));
       iarg += 4;
     } else {
       error->all(FLERR, "compute lubcontact/micro: unknown keyword {} (expected fc_min or pdf)",

@@ -4,6 +4,7 @@
 
 #include "pair_lubcontact.h"
 
+#include "lubcontact_checks.h"
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 #include "pair_lubcontact_loop.h"
@@ -37,6 +38,12 @@ namespace {
 // Order of the per-type-pair coefficients, in pair_coeff and in potential files.
 enum Coeff { C_ETA = 0, C_HMIN, C_HMAX, C_KN, C_KT, C_MU, C_KREP, NCOEFF };
 const char *const coeff_names[NCOEFF] = {"eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"};
+// what each may be (h_max must also exceed h_min), and why where it is not plain
+const LubContact::Range coeff_ranges[NCOEFF] = {
+    LubContact::at_least(0.0), LubContact::above(0.0),    LubContact::above(0.0),
+    LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
+    LubContact::at_least(0.0)};
+const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
 
 }    // namespace
 
@@ -383,11 +390,10 @@ void PairLubContact::settings(int narg, char **arg)
       else
         error->all(FLERR, "pair_style lubcontact: pump must be seed or kim/karrila, not {}", value);
     } else if (key == "overlap_limit") {
-      overlap_limit = utils::numeric(FLERR, value.c_str(), false, lmp);
-      if (overlap_limit <= 0.0 || overlap_limit > 1.0)
-        error->all(FLERR,
-                   "pair_style lubcontact: overlap_limit must be a fraction of the diameter in "
-                   "(0, 1], not {}", value);
+      overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
+                                                   "overlap_limit", value,
+                                                   LubContact::above_up_to(0.0, 1.0),
+                                                   "a fraction of the smaller diameter");
     } else if (key == "kernel") {
       if (value == "auto")
         kernel = KERNEL_AUTO;
@@ -436,23 +442,14 @@ void PairLubContact::coeff(int narg, char **arg)
                "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
                "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
                arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
+  const std::string where = "pair_coeff (lubcontact)";
   if (narg == 4)
     read_parameter_file(arg[2], arg[3], values);
   else
-    for (int k = 0; k < NCOEFF; k++) values[k] = utils::numeric(FLERR, arg[2 + k], false, lmp);
-
-  for (int k = 0; k < NCOEFF; k++)
-    if (values[k] < 0.0)
-      error->all(FLERR, "pair_coeff (lubcontact): {} must be >= 0, got {}", coeff_names[k],
-                 values[k]);
-  if (values[C_HMIN] <= 0.0)
-    error->all(FLERR, "pair_coeff (lubcontact): h_min must be > 0 (it regularises 1/h), got {}",
-               values[C_HMIN]);
-  if (values[C_HMIN] >= values[C_HMAX])
-    error->all(FLERR, "pair_coeff (lubcontact): h_min ({}) must be smaller than h_max ({})",
-               values[C_HMIN], values[C_HMAX]);
-  if (values[C_KN] <= 0.0)
-    error->all(FLERR, "pair_coeff (lubcontact): k_n must be > 0, got {}", values[C_KN]);
+    for (int k = 0; k < NCOEFF; k++)
+      if (!LubContact::parse_number(arg[2 + k], values[k]))
+        error->all(FLERR, "{}: {}", where, LubContact::not_a_number(coeff_names[k], arg[2 + k]));
+  check_coefficients(values, where);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -473,6 +470,17 @@ void PairLubContact::set_coeff(int i, int j, const double *values)
   kt[i][j] = values[C_KT];
   mu[i][j] = values[C_MU];
   krep[i][j] = values[C_KREP];
+}
+
+// Each coefficient finite and in its range (where: the command).
+void PairLubContact::check_coefficients(const double *values, const std::string &where)
+{
+  for (int k = 0; k < NCOEFF; k++)
+    LubContact::check_range(error, FLERR, where, coeff_names[k], values[k], coeff_ranges[k],
+                            coeff_why[k]);
+  if (values[C_HMIN] >= values[C_HMAX])
+    error->all(FLERR, "{}: h_min ({}) must be smaller than h_max ({})", where, values[C_HMIN],
+               values[C_HMAX]);
 }
 
 /* Named parameter set from a potential file: lines 'name eta h_min h_max

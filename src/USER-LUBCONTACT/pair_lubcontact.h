@@ -179,6 +179,7 @@ class PairLubContact : public Pair {
   std::vector<double> row_copy_history;
   bigint last_list_build = -1000;    // step of the last rebuild that compute() saw
   void set_coeff(int i, int j, const double *values);
+  void check_coefficients(const double *values, const std::string &where);
   void read_parameter_file(const char *file, const char *name, double *values);
   void estimate_stable_timestep();
   void check_hmax_against_radii();

@@ -1,4 +1,5 @@
-"""Invalid uses of compute lubcontact/stress and lubcontact/micro.
+"""Invalid uses of compute lubcontact/stress and lubcontact/micro (their bad
+arguments are rows of test_bad_input.py's table).
 
 Debian's LAMMPS is built without LAMMPS_EXCEPTIONS (an error inside a Python
 instance ends the interpreter), so each deck runs in a child process with
@@ -60,24 +61,6 @@ def test_pair_style_changed_after_the_compute(tmp_path, style):
     deck = (HEAD + LUBCONTACT + f"compute C all {style}\nrun 0\n"
             "pair_style gran/hooke 2000.0 NULL 50.0 NULL 0.5 0\npair_coeff * *\nrun 0\n")
     fails_with(tmp_path, deck, f"compute {style} requires pair_style lubcontact")
-
-
-@pytest.mark.parametrize("style, args, text", [
-    ("lubcontact/stress", "foo yes", "compute lubcontact/stress: unknown keyword foo"),
-    ("lubcontact/stress", "kinetic maybe", "kinetic must be yes or no, not maybe"),
-    ("lubcontact/stress", "kinetic", "keyword kinetic needs yes or no"),
-    ("lubcontact/micro", "foo 1", "compute lubcontact/micro: unknown keyword foo"),
-    ("lubcontact/micro", "fc_min -1.0", "fc_min must be >= 0"),
-    ("lubcontact/micro", "fc_min", "keyword fc_min needs a force value"),
-    ("lubcontact/micro", "fc_min abc", "Expected floating point parameter"),
-    ("lubcontact/micro", "pdf 0.05 0.01 10", "pdf h_hi (0.01) must be larger than h_lo (0.05)"),
-    ("lubcontact/micro", "pdf 0.02 0.02 10", "must be larger than h_lo"),
-    ("lubcontact/micro", "pdf 0 0.05 0", "pdf nbins must be >= 1, got 0"),
-    ("lubcontact/micro", "pdf 0 0.05 -3", "pdf nbins must be >= 1"),
-    ("lubcontact/micro", "pdf 0 0.05", "keyword pdf needs h_lo h_hi nbins"),
-])
-def test_bad_arguments(tmp_path, style, args, text):
-    fails_with(tmp_path, HEAD + LUBCONTACT + f"compute C all {style} {args}\n", text)
 
 
 @pytest.mark.parametrize("style, ref", [("lubcontact/stress", "c_C[1][4]"),

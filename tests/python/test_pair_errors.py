@@ -1,5 +1,7 @@
 """Bad input stops LAMMPS with a message that names the keyword or
-coefficient and what was expected.
+coefficient and what was expected.  The bad values of each argument (of
+pair_style, pair_coeff) are rows of test_bad_input.py's
+table; here are the other mistakes.
 
 Debian's LAMMPS is built without LAMMPS_EXCEPTIONS, so an error ends the
 process (test_pair_timestep.py checks that); every deck here runs in a
@@ -35,51 +37,6 @@ def check(message, *needles):
         assert needle in message, f"{needle!r} not in {message!r}"
 
 
-# ---- pair_style -------------------------------------------------------------
-
-
-def test_unknown_keyword(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact squish yes"),
-          "pair_style lubcontact", "unknown keyword squish",
-          "expected lubrication, pump, overlap_limit, kernel or estimate")
-
-
-def test_keyword_without_value(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact pump seed lubrication"),
-          "keyword lubrication needs a value")
-
-
-def test_bad_lubrication_value(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact lubrication half"),
-          "lubrication must be none, squeeze or full", "not half")
-
-
-def test_bad_pump_value(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact pump kim"),
-          "pump must be seed or kim/karrila", "not kim")
-
-
-@pytest.mark.parametrize("value", ["0", "-0.1", "1.5"])
-def test_overlap_limit_out_of_range(tmp_path, value):
-    check(error_of(tmp_path, pair_style=f"pair_style lubcontact overlap_limit {value}"),
-          "overlap_limit must be", "(0, 1]", f"not {value}")
-
-
-def test_overlap_limit_not_a_number(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact overlap_limit lots"),
-          "floating point", "'lots'")
-
-
-def test_bad_kernel_value(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact kernel sse"),
-          "kernel must be auto, generic, avx2 or avx512", "not sse")
-
-
-def test_bad_estimate_value(tmp_path):
-    check(error_of(tmp_path, pair_style="pair_style lubcontact estimate maybe"),
-          "estimate must be yes or no", "not maybe")
-
-
 # ---- pair_coeff -------------------------------------------------------------
 
 
@@ -96,31 +53,6 @@ def test_two_numbers_are_not_a_file_and_set(tmp_path):
     check(error_of(tmp_path, pair_coeff="pair_coeff * * 0.1 0.001"),
           "pair_coeff (lubcontact)", "got 2 numbers (0.1 0.001)",
           "'I J file name' or all 7 coefficients")
-
-
-@pytest.mark.parametrize("name", ["eta", "k_t", "mu_p", "k_rep", "k_n", "h_max"])
-def test_negative_coefficient(tmp_path, name):
-    check(error_of(tmp_path, pair_coeff=coeffs_with(**{name: -0.5})),
-          "pair_coeff (lubcontact)", f"{name} must be >= 0", "-0.5")
-
-
-def test_non_numeric_coefficient(tmp_path):
-    line = coeff_line(BASE_COEFFS).replace("20000.0", "stiff", 1)
-    check(error_of(tmp_path, pair_coeff=line), "floating point", "'stiff'")
-
-
-@pytest.mark.parametrize("h_min,h_max", [(0.05, 0.01), (0.02, 0.02)])
-def test_h_min_not_below_h_max(tmp_path, h_min, h_max):
-    check(error_of(tmp_path, pair_coeff=coeffs_with(h_min=h_min, h_max=h_max)),
-          f"h_min ({h_min:g}) must be smaller than h_max ({h_max:g})")
-
-
-def test_h_min_zero(tmp_path):
-    check(error_of(tmp_path, pair_coeff=coeffs_with(h_min=0.0)), "h_min must be > 0")
-
-
-def test_k_n_zero(tmp_path):
-    check(error_of(tmp_path, pair_coeff=coeffs_with(k_n=0.0)), "k_n must be > 0")
 
 
 def test_type_out_of_range(tmp_path):
@@ -159,11 +91,6 @@ def test_wrong_atom_style(tmp_path):
 
 def test_missing_ghost_velocities(tmp_path):
     check(error_of(tmp_path, comm_vel=False), "comm_modify vel yes")
-
-
-def test_h_max_not_below_the_smallest_radius(tmp_path):
-    check(error_of(tmp_path, pair_coeff=coeffs_with(h_max=0.6)),
-          "h_max 0.6 must be smaller than the smallest sphere radius 0.5")
 
 
 def test_h_max_check_does_not_depend_on_the_estimate(tmp_path):

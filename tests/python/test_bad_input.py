@@ -1,0 +1,214 @@
+"""Bad input of every style, one table row per case: each deck must stop
+through LAMMPS's error path (exit code 1, no signal, no C++ exception, no
+hang) with exactly the error text of its row.
+
+A row is (id, deck, error text); a deck is built by one of the helpers
+below from a valid deck with one thing changed.  Another command's rows need
+one helper for its valid deck and then one line per row.  Debian's LAMMPS is
+built without LAMMPS_EXCEPTIONS, so every deck runs in a child process
+(conftest.run_deck) with a timeout."""
+
+import collections
+import os
+import re
+
+import pytest
+
+from conftest import BASE_COEFFS, POTENTIALS, run_deck, sphere_commands
+
+TIMEOUT = 60    # seconds per deck: far above the second each takes
+INF = "(a number beyond the range of a double)"
+
+# two unit spheres 0.01 apart (the 1.01 of test_pair_errors.py)
+SPHERES = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)]
+NAMES = ["eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"]
+
+Deck = collections.namedtuple("Deck", "lines files")    # files: name -> text, written first
+
+
+def deck(pair_style="pair_style lubcontact", pair_coeff=None, extra=(), spheres=SPHERES,
+         files=None, run="run 0"):
+    """The two-sphere deck with a pair style, coefficients and extra commands."""
+    lines = sphere_commands(spheres, pair_style=pair_style, pair_coeff=pair_coeff,
+                            extra=list(extra)) + [run]
+    return Deck(lines, files or {})
+
+
+def style(args):
+    return deck(pair_style="pair_style lubcontact " + args)
+
+
+def coeff(**changes):
+    """pair_coeff * * with some coefficients given as text."""
+    words = [repr(float(c)) for c in BASE_COEFFS]
+    for name, text in changes.items():
+        words[NAMES.index(name)] = text
+    return deck(pair_coeff="pair_coeff * * " + " ".join(words))
+
+
+def micro(args):
+    return deck(extra=[f"compute C all lubcontact/micro {args}"])
+
+
+def stress(args):
+    return deck(extra=[f"compute C all lubcontact/stress {args}"])
+
+
+def with_commands(*commands):
+    return deck(extra=list(commands))
+
+
+PC = "pair_coeff (lubcontact)"
+PS = "pair_style lubcontact"
+CM = "compute lubcontact/micro"
+OVERLAP = "a fraction of the smaller diameter"
+
+CASES = [
+    # ---- pair_style: every keyword's values
+    ("style overlap_limit 0", style("overlap_limit 0"),
+     f"{PS}: overlap_limit must be in (0, 1] ({OVERLAP}), got 0"),
+    ("style overlap_limit -0.1", style("overlap_limit -0.1"),
+     f"{PS}: overlap_limit must be in (0, 1] ({OVERLAP}), got -0.1"),
+    ("style overlap_limit 1.5", style("overlap_limit 1.5"),
+     f"{PS}: overlap_limit must be in (0, 1] ({OVERLAP}), got 1.5"),
+    ("style overlap_limit 1e400", style("overlap_limit 1e400"),
+     f"{PS}: overlap_limit must be finite and in (0, 1] ({OVERLAP}), got inf {INF}"),
+    ("style overlap_limit lots", style("overlap_limit lots"),
+     f"{PS}: overlap_limit must be a number, got 'lots'"),
+    ("style overlap_limit 0.1.2", style("overlap_limit 0.1.2"),
+     f"{PS}: overlap_limit must be a number, got '0.1.2'"),
+    ("style overlap_limit nan", style("overlap_limit nan"),
+     f"{PS}: overlap_limit must be a number, got 'nan'"),
+    ("style lubrication", style("lubrication half"),
+     f"{PS}: lubrication must be none, squeeze or full, not half"),
+    ("style pump", style("pump kim"), f"{PS}: pump must be seed or kim/karrila, not kim"),
+    ("style kernel", style("kernel sse"),
+     f"{PS}: kernel must be auto, generic, avx2 or avx512, not sse"),
+    ("style estimate", style("estimate maybe"), f"{PS}: estimate must be yes or no, not maybe"),
+    ("style no value", style("pump seed lubrication"), f"{PS}: keyword lubrication needs a value"),
+    ("style unknown", style("squish yes"),
+     f"{PS}: unknown keyword squish (expected lubrication, pump, overlap_limit, kernel or "
+     "estimate)"),
+
+    # ---- pair_coeff on the command line: every coefficient's range, finiteness, number
+    ("coeff eta -0.5", coeff(eta="-0.5"), f"{PC}: eta must be >= 0, got -0.5"),
+    ("coeff eta 1e400", coeff(eta="1e400"), f"{PC}: eta must be finite and >= 0, got inf {INF}"),
+    ("coeff eta thick", coeff(eta="thick"), f"{PC}: eta must be a number, got 'thick'"),
+    ("coeff h_min 0", coeff(h_min="0"),
+     f"{PC}: h_min must be > 0 (it regularises 1/h), got 0"),
+    ("coeff h_min -0.001", coeff(h_min="-0.001"),
+     f"{PC}: h_min must be > 0 (it regularises 1/h), got -0.001"),
+    ("coeff h_min 1e400", coeff(h_min="1e400"),
+     f"{PC}: h_min must be finite and > 0 (it regularises 1/h), got inf {INF}"),
+    ("coeff h_max -0.5", coeff(h_max="-0.5"), f"{PC}: h_max must be > 0, got -0.5"),
+    ("coeff h_max 1e400", coeff(h_max="1e400"),
+     f"{PC}: h_max must be finite and > 0, got inf {INF}"),
+    ("coeff h_max below h_min", coeff(h_min="0.05", h_max="0.01"),
+     f"{PC}: h_min (0.05) must be smaller than h_max (0.01)"),
+    ("coeff h_max = h_min", coeff(h_min="0.02", h_max="0.02"),
+     f"{PC}: h_min (0.02) must be smaller than h_max (0.02)"),
+    ("coeff k_n 0", coeff(k_n="0"), f"{PC}: k_n must be > 0, got 0"),
+    ("coeff k_n -1", coeff(k_n="-1"), f"{PC}: k_n must be > 0, got -1"),
+    ("coeff k_n 1e400", coeff(k_n="1e400"), f"{PC}: k_n must be finite and > 0, got inf {INF}"),
+    ("coeff k_n inf", coeff(k_n="inf"), f"{PC}: k_n must be a number, got 'inf'"),
+    ("coeff k_t -1", coeff(k_t="-1"), f"{PC}: k_t must be >= 0, got -1"),
+    ("coeff k_t 1e400", coeff(k_t="1e400"), f"{PC}: k_t must be finite and >= 0, got inf {INF}"),
+    ("coeff mu_p -0.2", coeff(mu_p="-0.2"), f"{PC}: mu_p must be >= 0, got -0.2"),
+    ("coeff mu_p 1e400", coeff(mu_p="1e400"),
+     f"{PC}: mu_p must be finite and >= 0, got inf {INF}"),
+    ("coeff k_rep -1e-6", coeff(k_rep="-1e-6"), f"{PC}: k_rep must be >= 0, got -1e-06"),
+    ("coeff k_rep -1e400", coeff(k_rep="-1e400"),
+     f"{PC}: k_rep must be finite and >= 0, got -inf {INF}"),
+    ("coeff k_rep 1e2e", coeff(k_rep="1e2e"), f"{PC}: k_rep must be a number, got '1e2e'"),
+    # h_max against the radii
+    ("coeff h_max 0.6", coeff(h_max="0.6"),
+     "pair lubcontact: h_max 0.6 must be smaller than the smallest sphere radius 0.5 (the "
+     "lubrication series hold for gaps small against the radius)"),
+
+    # ---- compute lubcontact/micro
+    ("micro fc_min -1", micro("fc_min -1"), f"{CM}: fc_min must be >= 0, got -1"),
+    ("micro fc_min 1e400", micro("fc_min 1e400"),
+     f"{CM}: fc_min must be finite and >= 0, got inf {INF}"),
+    ("micro fc_min abc", micro("fc_min abc"), f"{CM}: fc_min must be a number, got 'abc'"),
+    ("micro pdf h_lo -1e400", micro("pdf -1e400 0.05 10"),
+     f"{CM}: pdf h_lo must be finite, got -inf {INF}"),
+    ("micro pdf h_hi 1e400", micro("pdf 0 1e400 10"),
+     f"{CM}: pdf h_hi must be finite, got inf {INF}"),
+    ("micro pdf width overflows", micro("pdf -1e308 1e308 10"),
+     f"{CM}: pdf h_hi - h_lo must be finite and > 0, got inf {INF}"),
+    ("micro pdf h_hi below h_lo", micro("pdf 0.05 0.01 10"),
+     f"{CM}: pdf h_hi (0.01) must be larger than h_lo (0.05)"),
+    ("micro pdf h_hi = h_lo", micro("pdf 0.02 0.02 10"),
+     f"{CM}: pdf h_hi (0.02) must be larger than h_lo (0.02)"),
+    ("micro pdf h_lo word", micro("pdf low 0.05 10"), f"{CM}: pdf h_lo must be a number, got 'low'"),
+    ("micro pdf nbins 0", micro("pdf 0 0.05 0"),
+     f"{CM}: pdf nbins must be an integer in [1, 2147483647], got 0"),
+    ("micro pdf nbins -3", micro("pdf 0 0.05 -3"),
+     f"{CM}: pdf nbins must be an integer in [1, 2147483647], got -3"),
+    ("micro pdf nbins 2.5", micro("pdf 0 0.05 2.5"),
+     f"{CM}: pdf nbins must be an integer in [1, 2147483647], got 2.5"),
+    ("micro pdf nbins 1e10", micro("pdf 0 0.05 1e10"),
+     f"{CM}: pdf nbins must be an integer in [1, 2147483647], got 10000000000"),
+    ("micro pdf nbins 1e400", micro("pdf 0 0.05 1e400"),
+     f"{CM}: pdf nbins must be finite and an integer in [1, 2147483647], got inf {INF}"),
+    ("micro pdf too few", micro("pdf 0 0.05"), f"{CM}: keyword pdf needs h_lo h_hi nbins"),
+    ("micro fc_min no value", micro("fc_min"), f"{CM}: keyword fc_min needs a force value"),
+    ("micro unknown", micro("foo 1"), f"{CM}: unknown keyword foo (expected fc_min or pdf)"),
+
+    # ---- compute lubcontact/stress
+    ("stress kinetic maybe", stress("kinetic maybe"),
+     "compute lubcontact/stress: kinetic must be yes or no, not maybe"),
+    ("stress kinetic no value", stress("kinetic"),
+     "compute lubcontact/stress: keyword kinetic needs yes or no"),
+    ("stress unknown", stress("foo yes"),
+     "compute lubcontact/stress: unknown keyword foo (expected kinetic)"),
+]
+
+# a sample also run on 2 ranks, of each kind of error there is
+ON_TWO_RANKS = ["coeff k_n 1e400", "micro pdf h_lo -1e400"]
+
+ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
+
+
+def error_of(tmp_path, case_deck, nprocs=1):
+    """The deck's one error text; asserts it stopped through LAMMPS's error path."""
+    for name, text in case_deck.files.items():
+        (tmp_path / name).write_text(text)
+    rc, screen, log = run_deck(case_deck.lines, tmp_path, nprocs=nprocs, timeout=TIMEOUT)
+    # exit(1) after error->all, MPI_Abort(1) after error->one; a signal or an
+    # escaped C++ exception (std::terminate, abort) gives another code
+    assert rc == 1, f"exit code {rc}:\n{screen[-2000:]}"
+    for crash in ("terminate called", "Signal:", "Segmentation", "Aborted"):
+        assert crash not in screen, screen[-2000:]
+    errors = {m.group(1) for m in map(ERROR_LINE.match, screen.splitlines()) if m}
+    assert len(errors) == 1, screen[-2000:]
+    return errors.pop()
+
+
+@pytest.mark.parametrize("case_deck, text", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_bad_input_stops_with_its_message(tmp_path, case_deck, text):
+    assert error_of(tmp_path, case_deck) == text
+
+
+@pytest.mark.ranks
+@pytest.mark.parametrize("case_deck, text", [c[1:] for c in CASES if c[0] in ON_TWO_RANKS],
+                         ids=ON_TWO_RANKS)
+def test_bad_input_on_two_ranks(tmp_path, case_deck, text):
+    assert error_of(tmp_path, case_deck, nprocs=2) == text
+
+
+def test_the_table():
+    ids = [c[0] for c in CASES]
+    assert len(set(ids)) == len(ids)
+    assert set(ON_TWO_RANKS) <= set(ids)
+
+
+def test_the_valid_decks_run(tmp_path):
+    # each helper's deck, unchanged, runs: the rows differ from it by their error only
+    for case_deck in (deck(), micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
+                      deck(pair_coeff=f"pair_coeff * * "
+                                      f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):
+        for name, text in case_deck.files.items():
+            (tmp_path / name).write_text(text)
+        rc, screen, log = run_deck(case_deck.lines, tmp_path, timeout=TIMEOUT)
+        assert rc == 0 and "ERROR" not in screen, screen[-2000:]

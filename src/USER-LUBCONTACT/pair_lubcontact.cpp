@@ -20,13 +20,15 @@
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "potential_file_reader.h"
 #include "update.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
+#include <map>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -44,6 +46,7 @@ const LubContact::Range coeff_ranges[NCOEFF] = {
     LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
     LubContact::at_least(0.0)};
 const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
+const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
 
 }    // namespace
 
@@ -442,9 +445,9 @@ void PairLubContact::coeff(int narg, char **arg)
                "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
                "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
                arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
-  const std::string where = "pair_coeff (lubcontact)";
+  std::string where = "pair_coeff (lubcontact)";
   if (narg == 4)
-    read_parameter_file(arg[2], arg[3], values);
+    where = read_parameter_file(arg[2], arg[3], values);
   else
     for (int k = 0; k < NCOEFF; k++)
       if (!LubContact::parse_number(arg[2 + k], values[k]))
@@ -472,7 +475,7 @@ void PairLubContact::set_coeff(int i, int j, const double *values)
   krep[i][j] = values[C_KREP];
 }
 
-// Each coefficient finite and in its range (where: the command).
+// Each coefficient finite and in its range (where: the command, or file and line).
 void PairLubContact::check_coefficients(const double *values, const std::string &where)
 {
   for (int k = 0; k < NCOEFF; k++)
@@ -483,27 +486,95 @@ void PairLubContact::check_coefficients(const double *values, const std::string 
                values[C_HMAX]);
 }
 
-/* Named parameter set from a potential file: lines 'name eta h_min h_max
-   k_n k_t mu_p k_rep'; read on rank 0, broadcast. */
+/* Named parameter set from a parameter file: lines 'name eta h_min h_max
+   k_n k_t mu_p k_rep', text after '#' a comment.  Rank 0 reads the whole
+   file and finds its first malformed line (too few or too many words, a
+   value that is no number, a name given twice); every rank then stops
+   with it, or gets the set.  Numbers are tested before they are converted,
+   so no tokenizer exception is thrown.  Returns "pair_coeff (lubcontact):
+   file F line N", the set's place, for the range checks. */
 
-void PairLubContact::read_parameter_file(const char *file, const char *name, double *values)
+std::string PairLubContact::read_parameter_file(const char *file, const char *name,
+                                                double *values)
 {
-  int found = 0;
+  std::string problem;    // the first thing wrong, said by every rank
+  int set_line = 0;
   if (comm->me == 0) {
-    PotentialFileReader reader(lmp, file, "lubcontact");
-    char *line;
-    while ((line = reader.next_line(1 + NCOEFF))) {
-      ValueTokenizer words(line);
-      if (words.next_string() != name) continue;
-      for (int k = 0; k < NCOEFF; k++) values[k] = words.next_double();
-      found = 1;
-      break;
+    try {
+      problem = scan_parameter_file(file, name, values, set_line);
+    } catch (std::exception &e) {    // (from LAMMPS's file helpers; none known to throw)
+      problem = fmt::format("reading parameter file {}: {}", file, e.what());
     }
   }
-  MPI_Bcast(&found, 1, MPI_INT, 0, world);
-  if (!found)
-    error->all(FLERR, "pair_coeff (lubcontact): no parameter set named {} in file {}", name, file);
+  int length = problem.size();
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  problem.resize(length);
+  MPI_Bcast(&problem[0], length, MPI_CHAR, 0, world);
+  if (length > 0) error->all(FLERR, "pair_coeff (lubcontact): {}", problem);
+  MPI_Bcast(&set_line, 1, MPI_INT, 0, world);
   MPI_Bcast(values, NCOEFF, MPI_DOUBLE, 0, world);
+  return fmt::format("pair_coeff (lubcontact): file {} line {}", file, set_line);
+}
+
+// Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
+// in values and its line number in set_line.
+std::string PairLubContact::scan_parameter_file(const char *file, const char *name,
+                                                double *values, int &set_line)
+{
+  const std::string path = utils::get_potential_file_path(file);
+  if (path.empty())
+    return fmt::format("cannot find parameter file {} (looked for in the current directory, "
+                       "then in the directory named by LAMMPS_POTENTIALS)", file);
+  const std::string units = utils::get_potential_units(path, "lubcontact");
+  if (!units.empty() && units != update->unit_style)
+    return fmt::format("parameter file {} is for units {}, but units {} are in use", file, units,
+                       update->unit_style);
+  FILE *fp = fopen(path.c_str(), "r");
+  if (!fp) return fmt::format("cannot open parameter file {}: {}", file, utils::getsyserror());
+
+  std::string problem;
+  std::map<std::string, int> first_line;    // of each set name
+  std::string text;
+  int lineno = 0;
+  char chunk[1024];
+  while (problem.empty() && fgets(chunk, sizeof(chunk), fp)) {
+    text += chunk;
+    if (text.back() != '\n' && !feof(fp)) continue;    // the rest of a long line
+    lineno++;
+    const std::vector<std::string> words = utils::split_words(utils::trim_comment(text));
+    text.clear();
+    if (words.empty()) continue;
+    const std::string at = fmt::format("file {} line {}", file, lineno);
+    const int nwords = words.size();
+    if (nwords != 1 + NCOEFF) {
+      std::string detail;
+      if (nwords < 1 + NCOEFF)
+        for (int k = nwords - 1; k < NCOEFF; k++) detail += std::string(" ") + coeff_names[k];
+      problem = fmt::format("{}: expected '{}', got {} word{} ({})", at, COEFF_LINE, nwords,
+                            nwords == 1 ? "" : "s", nwords < 1 + NCOEFF ? "missing:" + detail
+                                                : "extra word '" + words[1 + NCOEFF] + "'");
+      break;
+    }
+    auto seen = first_line.find(words[0]);
+    if (seen != first_line.end()) {
+      problem = fmt::format("{}: parameter set {} is defined twice (first on line {})", at,
+                            words[0], seen->second);
+      break;
+    }
+    first_line[words[0]] = lineno;
+    double row[NCOEFF];
+    for (int k = 0; k < NCOEFF && problem.empty(); k++)
+      if (!LubContact::parse_number(words[1 + k], row[k]))
+        problem = fmt::format("{}: {}", at, LubContact::not_a_number(coeff_names[k], words[1 + k]));
+    if (problem.empty() && words[0] == name) {
+      for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
+      set_line = lineno;
+    }
+  }
+  fclose(fp);
+  if (problem.empty() && set_line == 0)
+    problem = fmt::format("no parameter set named {} in file {}", name, file);
+  return problem;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -180,7 +180,9 @@ class PairLubContact : public Pair {
   bigint last_list_build = -1000;    // step of the last rebuild that compute() saw
   void set_coeff(int i, int j, const double *values);
   void check_coefficients(const double *values, const std::string &where);
-  void read_parameter_file(const char *file, const char *name, double *values);
+  std::string read_parameter_file(const char *file, const char *name, double *values);
+  std::string scan_parameter_file(const char *file, const char *name, double *values,
+                                  int &set_line);
   void estimate_stable_timestep();
   void check_hmax_against_radii();
   const double *find_history(int i, int j) const;

@@ -46,6 +46,16 @@ def coeff(**changes):
     return deck(pair_coeff="pair_coeff * * " + " ".join(words))
 
 
+BASE_LINE = "base 0.1 0.001 0.05 20000.0 5714.285714 0.2 0.0"
+
+
+def param_file(*lines, name="base", header="# UNITS: lj"):
+    """pair_coeff * * bad.lubcontact <name>, the file holding the lines."""
+    text = "\n".join((header,) + lines) + "\n"
+    return deck(pair_coeff=f"pair_coeff * * bad.lubcontact {name}",
+                files={"bad.lubcontact": text})
+
+
 def micro(args):
     return deck(extra=[f"compute C all lubcontact/micro {args}"])
 
@@ -61,6 +71,8 @@ def with_commands(*commands):
 PC = "pair_coeff (lubcontact)"
 PS = "pair_style lubcontact"
 CM = "compute lubcontact/micro"
+FILE = "pair_coeff (lubcontact): file bad.lubcontact"
+COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
 
 CASES = [
@@ -125,6 +137,39 @@ CASES = [
      "pair lubcontact: h_max 0.6 must be smaller than the smallest sphere radius 0.5 (the "
      "lubrication series hold for gaps small against the radius)"),
 
+    # ---- pair_coeff from a parameter file: every malformed line, with file, line and word
+    ("file non-numeric", param_file(BASE_LINE.replace("20000.0", "stiff")),
+     f"{FILE} line 2: k_n must be a number, got 'stiff'"),
+    ("file too short", param_file("base 0.1 0.001 0.05 20000.0 5714.285714",
+                                  "other 0.1 0.001 0.05 20000.0 5714.285714 0.2 0.0"),
+     f"{FILE} line 2: expected {COLUMNS}, got 6 words (missing: mu_p k_rep)"),
+    ("file too short at the end", param_file("base 0.1 0.001"),
+     f"{FILE} line 2: expected {COLUMNS}, got 3 words (missing: h_max k_n k_t mu_p k_rep)"),
+    ("file too long", param_file(BASE_LINE + " 0.5"),
+     f"{FILE} line 2: expected {COLUMNS}, got 9 words (extra word '0.5')"),
+    ("file name only", param_file("", "# a comment", "lonely"),
+     f"{FILE} line 4: expected {COLUMNS}, got 1 word (missing: eta h_min h_max k_n k_t mu_p "
+     "k_rep)"),
+    ("file duplicate set", param_file(BASE_LINE, "# again", BASE_LINE.replace("0.2", "0.5")),
+     f"{FILE} line 4: parameter set base is defined twice (first on line 2)"),
+    ("file bad line of another set", param_file(BASE_LINE, "other 0.1 0.001 0.05 x 1 0.2 0"),
+     f"{FILE} line 3: k_n must be a number, got 'x'"),
+    ("file k_n 1e400", param_file(BASE_LINE.replace("20000.0", "1e400")),
+     f"{FILE} line 2: k_n must be finite and > 0, got inf {INF}"),
+    ("file h_min -0.001", param_file("# sets", BASE_LINE.replace("0.001", "-0.001")),
+     f"{FILE} line 3: h_min must be > 0 (it regularises 1/h), got -0.001"),
+    ("file h_max below h_min", param_file(BASE_LINE.replace("0.05", "0.0005")),
+     f"{FILE} line 2: h_min (0.001) must be smaller than h_max (0.0005)"),
+    ("file mu_p nan", param_file(BASE_LINE.replace("0.2", "nan")),
+     f"{FILE} line 2: mu_p must be a number, got 'nan'"),
+    ("file units", param_file(BASE_LINE, header="# UNITS: metal"),
+     f"{PC}: parameter file bad.lubcontact is for units metal, but units lj are in use"),
+    ("file no such set", param_file(BASE_LINE, name="hmin_7"),
+     f"{PC}: no parameter set named hmin_7 in file bad.lubcontact"),
+    ("file missing", deck(pair_coeff="pair_coeff * * nosuch.lubcontact base"),
+     f"{PC}: cannot find parameter file nosuch.lubcontact (looked for in the current "
+     "directory, then in the directory named by LAMMPS_POTENTIALS)"),
+
     # ---- compute lubcontact/micro
     ("micro fc_min -1", micro("fc_min -1"), f"{CM}: fc_min must be >= 0, got -1"),
     ("micro fc_min 1e400", micro("fc_min 1e400"),
@@ -165,7 +210,8 @@ CASES = [
 ]
 
 # a sample also run on 2 ranks, of each kind of error there is
-ON_TWO_RANKS = ["coeff k_n 1e400", "micro pdf h_lo -1e400"]
+ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
+                "micro pdf h_lo -1e400"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
@@ -205,7 +251,8 @@ def test_the_table():
 
 def test_the_valid_decks_run(tmp_path):
     # each helper's deck, unchanged, runs: the rows differ from it by their error only
-    for case_deck in (deck(), micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
+    base_file = param_file(BASE_LINE)
+    for case_deck in (deck(), base_file, micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
                       deck(pair_coeff=f"pair_coeff * * "
                                       f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):
         for name, text in case_deck.files.items():

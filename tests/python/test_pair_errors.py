@@ -1,17 +1,15 @@
 """Bad input stops LAMMPS with a message that names the keyword or
 coefficient and what was expected.  The bad values of each argument (of
-pair_style, pair_coeff) are rows of test_bad_input.py's
+pair_style, pair_coeff, parameter files) are rows of test_bad_input.py's
 table; here are the other mistakes.
 
 Debian's LAMMPS is built without LAMMPS_EXCEPTIONS, so an error ends the
 process (test_pair_timestep.py checks that); every deck here runs in a
 child lmp_lubcontact and the test reads its screen output."""
 
-import os
-
 import pytest
 
-from conftest import BASE_COEFFS, POTENTIALS, coeff_line, run_deck, sphere_commands
+from conftest import BASE_COEFFS, coeff_line, run_deck, sphere_commands
 
 SPHERES = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)]
 
@@ -57,17 +55,6 @@ def test_two_numbers_are_not_a_file_and_set(tmp_path):
 
 def test_type_out_of_range(tmp_path):
     check(error_of(tmp_path, pair_coeff=coeff_line(types="1 3")), "3", "out of bounds")
-
-
-def test_unknown_parameter_set(tmp_path):
-    path = os.path.join(POTENTIALS, "ness_sun.lubcontact")
-    check(error_of(tmp_path, pair_coeff=f"pair_coeff * * {path} hmin_7"),
-          "no parameter set named hmin_7", "ness_sun.lubcontact")
-
-
-def test_missing_parameter_file(tmp_path):
-    check(error_of(tmp_path, pair_coeff="pair_coeff * * nosuch.lubcontact base"),
-          "nosuch.lubcontact")
 
 
 # ---- init -------------------------------------------------------------------

@@ -13,6 +13,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_deform.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -589,6 +590,18 @@ void PairLubContact::init_style()
     error->all(FLERR,
                "pair lubcontact needs the velocities of ghost atoms for its relative velocities: "
                "add 'comm_modify vel yes'");
+
+  // a deforming box moves the images of atoms across its boundaries: only
+  // with remap v do their ghosts carry the velocity difference (Lees-Edwards)
+  for (int k = 0; k < modify->nfix; k++) {
+    auto deform = dynamic_cast<FixDeform *>(modify->fix[k]);
+    if (deform && deform->remapflag != Domain::V_REMAP)
+      error->all(FLERR,
+                 "pair lubcontact needs 'remap v' in fix deform {}, not remap {}: the relative "
+                 "velocities across the deforming boundaries need the ghost atoms' velocities "
+                 "shifted by the box velocity",
+                 deform->id, deform->remapflag == Domain::X_REMAP ? "x" : "none");
+  }
 
   // a standard half list out to (largest radii + h_max), with pair history
   LubContactCompat::request_history_list(neighbor, this, instance_me);

@@ -207,11 +207,25 @@ CASES = [
      "compute lubcontact/stress: keyword kinetic needs yes or no"),
     ("stress unknown", stress("foo yes"),
      "compute lubcontact/stress: unknown keyword foo (expected kinetic)"),
+
+    # ---- at run set-up
+    ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
+     "pair lubcontact needs 'remap v' in fix deform D, not remap x: the relative "
+     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
+     "the box velocity"),
+    ("deform default remap", with_commands("fix D all deform 1 x scale 1.01"),
+     "pair lubcontact needs 'remap v' in fix deform D, not remap x: the relative "
+     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
+     "the box velocity"),
+    ("deform remap none", with_commands("fix D all deform 1 x erate 0.01 remap none"),
+     "pair lubcontact needs 'remap v' in fix deform D, not remap none: the relative "
+     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
+     "the box velocity"),
 ]
 
 # a sample also run on 2 ranks, of each kind of error there is
 ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
-                "micro pdf h_lo -1e400"]
+                "micro pdf h_lo -1e400", "deform remap x"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
@@ -253,6 +267,7 @@ def test_the_valid_decks_run(tmp_path):
     # each helper's deck, unchanged, runs: the rows differ from it by their error only
     base_file = param_file(BASE_LINE)
     for case_deck in (deck(), base_file, micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
+                      with_commands("fix D all deform 1 x erate 0.01 remap v"),
                       deck(pair_coeff=f"pair_coeff * * "
                                       f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):
         for name, text in case_deck.files.items():

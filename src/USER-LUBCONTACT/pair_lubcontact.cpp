@@ -310,17 +310,36 @@ void PairLubContact::prepare_lane_queues()
 
 /* ---------------------------------------------------------------------- */
 
-void PairLubContact::unstable(const char *what, int i, int j, double h)
+void PairLubContact::unstable(const char *what, int i, int j, double h, const char *input_fix)
 {
+  const std::string pair = fmt::format("pair lubcontact: {} between atoms {} and {} (gap h = {:.6g})",
+                                       what, atom->tag[i], atom->tag[j], h);
   // formatted first: error->one(file, line, string) is the overload declared [[noreturn]]
-  const std::string message = fmt::format(
-      "pair lubcontact: {} between atoms {} and {} (gap h = {:.6g}) at step {}: the explicit "
-      "integration has gone unstable. Reduce the timestep (the largest stable one estimated at "
-      "run start is printed in the log), raise k_n or h_min, or lower the shear rate; "
-      "overlap_limit = {} of the smaller diameter",
-      what, atom->tag[i], atom->tag[j], h, update->ntimestep, overlap_limit);
+  std::string message;
+  if (update->setupflag)
+    // no step has been integrated since the atoms were given (or last checked)
+    message = fmt::format("{} at the set-up of the run at step {}, before any step: the input, "
+                          "not the integration, is at fault: {}",
+                          pair, update->ntimestep, input_fix);
+  else
+    message = fmt::format(
+        "{} at step {}: the explicit integration has gone unstable. Reduce the timestep (the "
+        "largest stable one estimated at run start is printed in the log), raise k_n or h_min, "
+        "or lower the shear rate; overlap_limit = {} of the smaller diameter",
+        pair, update->ntimestep, overlap_limit);
   error->one(FLERR, message);
 }
+
+void PairLubContact::overlap_too_large(int i, int j, double h)
+{
+  const std::string input_fix = fmt::format(
+      "the spheres overlap by more than overlap_limit = {} of the smaller diameter; move them "
+      "apart, make them smaller or raise overlap_limit", overlap_limit);
+  unstable("overlap", i, j, h, input_fix.c_str());
+}
+
+static const char *const NON_FINITE_INPUT =
+    "check the atoms' positions, velocities, radii and masses";
 
 // Atom i's force has become non-finite: name the first of its pairs whose
 // force single() finds non-finite (the pair loop checks only the sum).
@@ -337,10 +356,10 @@ void PairLubContact::non_finite_force(int i)
     bool finite = std::isfinite(fforce);
     for (int k = 0; k < NSINGLE; k++) finite = finite && std::isfinite(svector[k]);
     if (jj == 0) first = j;
-    if (!finite) unstable("non-finite force", i, j, svector[S_GAP]);
+    if (!finite) unstable("non-finite force", i, j, svector[S_GAP], NON_FINITE_INPUT);
   }
   // finite pair forces whose sum overflowed: the first neighbour stands for them
-  unstable("non-finite force", i, first, NAN);
+  unstable("non-finite force", i, first, NAN, NON_FINITE_INPUT);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -186,7 +186,9 @@ class PairLubContact : public Pair {
   void estimate_stable_timestep();
   void check_hmax_against_radii();
   const double *find_history(int i, int j) const;
-  [[noreturn]] void unstable(const char *what, int i, int j, double h);
+  // stop: as the integration gone unstable, or at run set-up as bad input (input_fix: what to do)
+  [[noreturn]] void unstable(const char *what, int i, int j, double h, const char *input_fix);
+  [[noreturn]] void overlap_too_large(int i, int j, double h);
   [[noreturn]] void non_finite_force(int i);
 };
 

@@ -155,7 +155,7 @@ template <class L, int NEWTON_PAIR> void PairLubContact::work_lane_queue(LaneQue
       const int lane = __builtin_ctz(lanes_of(out.too_deep));
       alignas(64) double h[WIDTH];
       out.h.store(h);
-      unstable("overlap", q.i[b + lane], q.j[b + lane], h[lane]);
+      overlap_too_large(q.i[b + lane], q.j[b + lane], h[lane]);
     }
     const Vec3L<L> &fpair = out.force, &torque_i = out.torque_i, &torque_j = out.torque_j;
     lanes_to_rows(fpair, rows + LaneQueue::offset(LaneQueue::F, b));

@@ -135,7 +135,7 @@ template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void PairLubContac
       V fc_t{};
       if (h < 0.0) {
         const double delta = -h;
-        if (delta > overlap_limit * 2.0 * (ai < aj ? ai : aj)) unstable("overlap", i, j, h);
+        if (delta > overlap_limit * 2.0 * (ai < aj ? ai : aj)) overlap_too_large(i, j, h);
         fc_n = tp.kn * delta;
         touch[jj] = 1;
         V u = V::load(history);

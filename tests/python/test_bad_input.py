@@ -221,11 +221,17 @@ CASES = [
      "pair lubcontact needs 'remap v' in fix deform D, not remap none: the relative "
      "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
      "the box velocity"),
+    ("initial overlap", deck(spheres=[dict(x=(0.0, 0.0, 0.0), d=1.0),
+                                      dict(x=(0.88, 0.0, 0.0), d=1.0)]),
+     "pair lubcontact: overlap between atoms 1 and 2 (gap h = -0.12) at the set-up of the run "
+     "at step 0, before any step: the input, not the integration, is at fault: the spheres "
+     "overlap by more than overlap_limit = 0.1 of the smaller diameter; move them apart, make "
+     "them smaller or raise overlap_limit"),
 ]
 
 # a sample also run on 2 ranks, of each kind of error there is
 ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
-                "micro pdf h_lo -1e400", "deform remap x"]
+                "micro pdf h_lo -1e400", "deform remap x", "initial overlap"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 

@@ -211,9 +211,11 @@ def test_overlap_beyond_the_limit_stops_the_run(tmp_path, limit, stops):
     style = "pair_style lubcontact" + (f" overlap_limit {limit}" if limit else "")
     rc, screen, log = run_deck(sphere_commands(spheres, pair_style=style) + ["run 0"], tmp_path)
     if stops:
-        assert_stopped_as_unstable(rc, screen)
+        # at run set-up, before any step: the input's fault, not an instability
+        assert rc != 0, screen[-1500:]
         error = [line for line in screen.splitlines() if "ERROR" in line][0]
         assert "overlap between atoms 1 and 2" in error and "gap h = -0.12" in error
+        assert "at the set-up of the run at step 0" in error and "unstable" not in error
         assert "overlap_limit = 0.1 of the smaller diameter" in error
     else:
         assert rc == 0, screen[-1500:]
@@ -270,4 +272,6 @@ def test_non_finite_force_stops_the_run(tmp_path):
     text = log_of_a_nan_velocity(tmp_path, ["lmp.numpy.extract_atom('v')[0][0] = math.nan",
                                             "lmp.command('run 0')"])
     assert "pair lubcontact: non-finite force between atoms" in text
-    assert "unstable" in text
+    # at run set-up: the input (the NaN) is at fault, not the integration
+    assert "at the set-up of the run at step 0, before any step: the input, not the " \
+        "integration, is at fault" in text

@@ -661,6 +661,8 @@ void PairLubContact::init_style()
     local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
+  // here, before the neighbour lists are set up with h_max in the cutoff
+  check_hmax_against_radii();
 }
 
 // Whether this build has the AVX2 loop and the CPU can run it.
@@ -688,11 +690,11 @@ bool PairLubContact::cpu_has_avx512()
 
 void PairLubContact::setup()
 {
-  check_hmax_against_radii();
   if (estimate_flag) estimate_stable_timestep();
 }
 
 // The series need h_eff / a < 1: h_max must stay below the smallest radius.
+// (Over the type pairs set by pair_coeff: mixed ones, set later, lie between.)
 void PairLubContact::check_hmax_against_radii()
 {
   double local_min = INFINITY, min_radius;
@@ -700,7 +702,8 @@ void PairLubContact::check_hmax_against_radii()
   MPI_Allreduce(&local_min, &min_radius, 1, MPI_DOUBLE, MPI_MIN, world);
   double max_hmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) max_hmax = MAX(max_hmax, hmax[i][j]);
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j]) max_hmax = MAX(max_hmax, hmax[i][j]);
   if (max_hmax >= min_radius)
     error->all(FLERR,
                "pair lubcontact: h_max {} must be smaller than the smallest sphere radius {} "

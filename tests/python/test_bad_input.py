@@ -132,9 +132,12 @@ CASES = [
     ("coeff k_rep -1e400", coeff(k_rep="-1e400"),
      f"{PC}: k_rep must be finite and >= 0, got -inf {INF}"),
     ("coeff k_rep 1e2e", coeff(k_rep="1e2e"), f"{PC}: k_rep must be a number, got '1e2e'"),
-    # h_max against the radii
+    # h_max against the radii, before the neighbour lists use it
     ("coeff h_max 0.6", coeff(h_max="0.6"),
      "pair lubcontact: h_max 0.6 must be smaller than the smallest sphere radius 0.5 (the "
+     "lubrication series hold for gaps small against the radius)"),
+    ("coeff h_max 1e300", coeff(h_max="1e300"),
+     "pair lubcontact: h_max 1e+300 must be smaller than the smallest sphere radius 0.5 (the "
      "lubrication series hold for gaps small against the radius)"),
 
     # ---- pair_coeff from a parameter file: every malformed line, with file, line and word

@@ -71,6 +71,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   kernel = KERNEL_AUTO;
   use_avx2 = use_avx512 = kernel_reported = false;
   last_estimate = last_estimate_dt = -1.0;
+  history_checked = false;
 
   eta = hmin = hmax = kn = kt = mu = krep = nullptr;
   maxrad_type = nullptr;
@@ -690,7 +691,45 @@ bool PairLubContact::cpu_has_avx512()
 
 void PairLubContact::setup()
 {
+  if (!history_checked) warn_if_no_history();
   if (estimate_flag) estimate_stable_timestep();
+}
+
+// At the first run set-up (lists and histories are in place): touching pairs
+// with friction whose tangential histories are all zero have none, which is
+// what a data file gives.  Said once; later contacts start from zero rightly.
+void PairLubContact::warn_if_no_history()
+{
+  history_checked = true;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  double local[2] = {0.0, 0.0}, total[2];    // such pairs, those of them with a history
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int it = type[i], jt = type[j];
+      double del[3];
+      for (int k = 0; k < 3; k++) del[k] = x[i][k] - x[j][k];
+      const double radsum = radius[i] + radius[j];
+      if (dot3(del, del) >= radsum * radsum || mu[it][jt] <= 0.0 || kt[it][jt] <= 0.0) continue;
+      // with newton off a pair with a ghost is also on the ghost's own rank
+      const double w = (j < atom->nlocal || force->newton_pair) ? 1.0 : 0.5;
+      const double *u = &fix_history->firstvalue[i][SIZE_HISTORY * jj];
+      local[0] += w;
+      if (u[0] != 0.0 || u[1] != 0.0 || u[2] != 0.0) local[1] += w;
+    }
+  }
+  MPI_Allreduce(local, total, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (total[0] > 0.0 && total[1] == 0.0 && comm->me == 0)
+    error->warning(FLERR,
+                   "pair lubcontact: touching pairs with friction ({:.0f}) start without "
+                   "tangential contact history, so their tangential contact forces start from "
+                   "0: data files (write_data, read_data) do not hold it, restart files "
+                   "(write_restart, read_restart) do",
+                   total[0]);
 }
 
 // The series need h_eff / a < 1: h_max must stay below the smallest radius.

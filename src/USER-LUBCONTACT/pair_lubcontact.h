@@ -105,6 +105,7 @@ class PairLubContact : public Pair {
   int kernel;               // Kernel: which build of the force loop to run
   bool use_avx2, use_avx512;    // resolved at init_style
   bool kernel_reported;     // the log has said which loop runs
+  bool history_checked;     // the first run set-up has looked for lost contact histories
 
   // per type pair coefficients
   double **eta, **hmin, **hmax, **kn, **kt, **mu, **krep;
@@ -185,6 +186,7 @@ class PairLubContact : public Pair {
                                   int &set_line);
   void estimate_stable_timestep();
   void check_hmax_against_radii();
+  void warn_if_no_history();
   const double *find_history(int i, int j) const;
   // stop: as the integration gone unstable, or at run set-up as bad input (input_fix: what to do)
   [[noreturn]] void unstable(const char *what, int i, int j, double h, const char *input_fix);

@@ -31,19 +31,18 @@ struct Range {
     return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi) &&
         (!integer || v == std::floor(v));
   }
-  // e.g. "> 0", ">= 0", "in (0, 1]", "an integer >= 1"; empty for any number
+  // e.g. "> 0", ">= 0", "in (0, 1]", "an integer in [1, 10]"; empty for any number
   std::string rule() const
   {
-    std::string text = integer ? "an integer" : "";
-    const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-    if (has_lo && has_hi)
-      text += fmt::format("{}in {}{}, {}{}", integer ? " " : "", lo_closed ? "[" : "(", lo, hi,
-                          hi_closed ? "]" : ")");
-    else if (has_lo)
-      text += fmt::format("{}{} {}", integer ? " " : "", lo_closed ? ">=" : ">", lo);
-    else if (has_hi)
-      text += fmt::format("{}{} {}", integer ? " " : "", hi_closed ? "<=" : "<", hi);
-    return text;
+    std::string bounds;
+    if (std::isfinite(lo) && std::isfinite(hi))
+      bounds = fmt::format("in {}{}, {}{}", lo_closed ? "[" : "(", lo, hi, hi_closed ? "]" : ")");
+    else if (std::isfinite(lo))
+      bounds = fmt::format("{} {}", lo_closed ? ">=" : ">", lo);
+    else if (std::isfinite(hi))
+      bounds = fmt::format("{} {}", hi_closed ? "<=" : "<", hi);
+    if (!integer) return bounds;
+    return bounds.empty() ? "an integer" : "an integer " + bounds;
   }
 };
 
@@ -74,11 +73,11 @@ inline std::string range_problem(const std::string &name, double value, const Ra
 {
   const bool finite = std::isfinite(value);
   if (finite && range.contains(value)) return "";
-  const std::string rule = range.rule();
-  std::string text = name + " must be " + (finite ? "" : (rule.empty() ? "finite" : "finite and "));
-  text += rule + (why.empty() ? "" : " (" + why + ")") + fmt::format(", got {}", value);
-  if (!finite) text += " (a number beyond the range of a double)";
-  return text;
+  std::string rule = range.rule();
+  if (!finite) rule = rule.empty() ? "finite" : "finite and " + rule;
+  if (!why.empty()) rule += " (" + why + ")";
+  return fmt::format("{} must be {}, got {}{}", name, rule, value,
+                     finite ? "" : " (a number beyond the range of a double)");
 }
 
 // Stop every rank unless value is finite and in range (where: the command).

@@ -48,6 +48,7 @@ const LubContact::Range coeff_ranges[NCOEFF] = {
     LubContact::at_least(0.0)};
 const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
 const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
+const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
 
 }    // namespace
 
@@ -313,8 +314,8 @@ void PairLubContact::prepare_lane_queues()
 
 void PairLubContact::unstable(const char *what, int i, int j, double h, const char *input_fix)
 {
-  const std::string pair = fmt::format("pair lubcontact: {} between atoms {} and {} (gap h = {:.6g})",
-                                       what, atom->tag[i], atom->tag[j], h);
+  const std::string pair = fmt::format("pair lubcontact: {} between atoms {} and {} (gap h = "
+                                       "{:.6g})", what, atom->tag[i], atom->tag[j], h);
   // formatted first: error->one(file, line, string) is the overload declared [[noreturn]]
   std::string message;
   if (update->setupflag)
@@ -466,7 +467,7 @@ void PairLubContact::coeff(int narg, char **arg)
                "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
                "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
                arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
-  std::string where = "pair_coeff (lubcontact)";
+  std::string where = PAIR_COEFF;
   if (narg == 4)
     where = read_parameter_file(arg[2], arg[3], values);
   else
@@ -531,10 +532,10 @@ std::string PairLubContact::read_parameter_file(const char *file, const char *na
   MPI_Bcast(&length, 1, MPI_INT, 0, world);
   problem.resize(length);
   MPI_Bcast(&problem[0], length, MPI_CHAR, 0, world);
-  if (length > 0) error->all(FLERR, "pair_coeff (lubcontact): {}", problem);
+  if (length > 0) error->all(FLERR, "{}: {}", PAIR_COEFF, problem);
   MPI_Bcast(&set_line, 1, MPI_INT, 0, world);
   MPI_Bcast(values, NCOEFF, MPI_DOUBLE, 0, world);
-  return fmt::format("pair_coeff (lubcontact): file {} line {}", file, set_line);
+  return fmt::format("{}: file {} line {}", PAIR_COEFF, file, set_line);
 }
 
 // Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
@@ -558,7 +559,7 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
   std::string text;
   int lineno = 0;
   char chunk[1024];
-  while (problem.empty() && fgets(chunk, sizeof(chunk), fp)) {
+  while (fgets(chunk, sizeof(chunk), fp)) {
     text += chunk;
     if (text.back() != '\n' && !feof(fp)) continue;    // the rest of a long line
     lineno++;
@@ -568,12 +569,13 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     const std::string at = fmt::format("file {} line {}", file, lineno);
     const int nwords = words.size();
     if (nwords != 1 + NCOEFF) {
-      std::string detail;
-      if (nwords < 1 + NCOEFF)
+      std::string detail = "missing:";
+      if (nwords > 1 + NCOEFF)
+        detail = "extra word '" + words[1 + NCOEFF] + "'";
+      else
         for (int k = nwords - 1; k < NCOEFF; k++) detail += std::string(" ") + coeff_names[k];
       problem = fmt::format("{}: expected '{}', got {} word{} ({})", at, COEFF_LINE, nwords,
-                            nwords == 1 ? "" : "s", nwords < 1 + NCOEFF ? "missing:" + detail
-                                                : "extra word '" + words[1 + NCOEFF] + "'");
+                            nwords == 1 ? "" : "s", detail);
       break;
     }
     auto seen = first_line.find(words[0]);
@@ -587,7 +589,8 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     for (int k = 0; k < NCOEFF && problem.empty(); k++)
       if (!LubContact::parse_number(words[1 + k], row[k]))
         problem = fmt::format("{}: {}", at, LubContact::not_a_number(coeff_names[k], words[1 + k]));
-    if (problem.empty() && words[0] == name) {
+    if (!problem.empty()) break;
+    if (words[0] == name) {
       for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
       set_line = lineno;
     }

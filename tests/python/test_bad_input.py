@@ -68,6 +68,18 @@ def with_commands(*commands):
     return deck(extra=list(commands))
 
 
+def run_case(tmp_path, case_deck, nprocs=1):
+    for name, text in case_deck.files.items():
+        (tmp_path / name).write_text(text)
+    return run_deck(case_deck.lines, tmp_path, nprocs=nprocs, timeout=TIMEOUT)
+
+
+def remap_error(setting):
+    return (f"pair lubcontact needs 'remap v' in fix deform D, not remap {setting}: the "
+            "relative velocities across the deforming boundaries need the ghost atoms' "
+            "velocities shifted by the box velocity")
+
+
 PC = "pair_coeff (lubcontact)"
 PS = "pair_style lubcontact"
 CM = "compute lubcontact/micro"
@@ -188,7 +200,8 @@ CASES = [
      f"{CM}: pdf h_hi (0.01) must be larger than h_lo (0.05)"),
     ("micro pdf h_hi = h_lo", micro("pdf 0.02 0.02 10"),
      f"{CM}: pdf h_hi (0.02) must be larger than h_lo (0.02)"),
-    ("micro pdf h_lo word", micro("pdf low 0.05 10"), f"{CM}: pdf h_lo must be a number, got 'low'"),
+    ("micro pdf h_lo word", micro("pdf low 0.05 10"),
+     f"{CM}: pdf h_lo must be a number, got 'low'"),
     ("micro pdf nbins 0", micro("pdf 0 0.05 0"),
      f"{CM}: pdf nbins must be an integer in [1, 2147483647], got 0"),
     ("micro pdf nbins -3", micro("pdf 0 0.05 -3"),
@@ -213,17 +226,11 @@ CASES = [
 
     # ---- at run set-up
     ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
-     "pair lubcontact needs 'remap v' in fix deform D, not remap x: the relative "
-     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
-     "the box velocity"),
+     remap_error("x")),
     ("deform default remap", with_commands("fix D all deform 1 x scale 1.01"),
-     "pair lubcontact needs 'remap v' in fix deform D, not remap x: the relative "
-     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
-     "the box velocity"),
+     remap_error("x")),
     ("deform remap none", with_commands("fix D all deform 1 x erate 0.01 remap none"),
-     "pair lubcontact needs 'remap v' in fix deform D, not remap none: the relative "
-     "velocities across the deforming boundaries need the ghost atoms' velocities shifted by "
-     "the box velocity"),
+     remap_error("none")),
     ("initial overlap", deck(spheres=[dict(x=(0.0, 0.0, 0.0), d=1.0),
                                       dict(x=(0.88, 0.0, 0.0), d=1.0)]),
      "pair lubcontact: overlap between atoms 1 and 2 (gap h = -0.12) at the set-up of the run "
@@ -241,9 +248,7 @@ ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
 def error_of(tmp_path, case_deck, nprocs=1):
     """The deck's one error text; asserts it stopped through LAMMPS's error path."""
-    for name, text in case_deck.files.items():
-        (tmp_path / name).write_text(text)
-    rc, screen, log = run_deck(case_deck.lines, tmp_path, nprocs=nprocs, timeout=TIMEOUT)
+    rc, screen, log = run_case(tmp_path, case_deck, nprocs)
     # exit(1) after error->all, MPI_Abort(1) after error->one; a signal or an
     # escaped C++ exception (std::terminate, abort) gives another code
     assert rc == 1, f"exit code {rc}:\n{screen[-2000:]}"
@@ -279,7 +284,5 @@ def test_the_valid_decks_run(tmp_path):
                       with_commands("fix D all deform 1 x erate 0.01 remap v"),
                       deck(pair_coeff=f"pair_coeff * * "
                                       f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):
-        for name, text in case_deck.files.items():
-            (tmp_path / name).write_text(text)
-        rc, screen, log = run_deck(case_deck.lines, tmp_path, timeout=TIMEOUT)
+        rc, screen, log = run_case(tmp_path, case_deck)
         assert rc == 0 and "ERROR" not in screen, screen[-2000:]

@@ -5,6 +5,7 @@
 
 #include "lubcontact_register.h"
 
+#include "exceptions.h"
 #include "input.h"
 #include "lammps.h"
 
@@ -12,6 +13,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -55,13 +57,26 @@ int main(int argc, char **argv)
   MPI_Init(&argc, &argv);
   bool help = false;
   for (int i = 1; i < argc; i++) help = help || is_help_flag(argv[i]);
-  if (help) {
-    print_help(argc, argv);
-  } else {
-    LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
-    lubcontact_register(lmp);
-    lmp->input->file();
-    delete lmp;
+  // A LAMMPS built with exceptions (all from 2022 on) throws them on an error,
+  // after printing it: end through the error path, exit code 1, as lmp does
+  // (one rank's error aborts all), not with an uncaught exception (signal 6).
+  try {
+    if (help) {
+      print_help(argc, argv);
+    } else {
+      LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
+      lubcontact_register(lmp);
+      lmp->input->file();
+      delete lmp;
+    }
+  } catch (LAMMPSAbortException &) {    // error->one: the other ranks may be anywhere
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  } catch (LAMMPSException &) {    // error->all: every rank is here
+    MPI_Finalize();
+    return 1;
+  } catch (std::exception &e) {
+    std::fprintf(stderr, "lmp_lubcontact: %s\n", e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
   MPI_Barrier(MPI_COMM_WORLD);
   MPI_Finalize();

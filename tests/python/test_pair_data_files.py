@@ -4,7 +4,7 @@ from one says in a warning (docs/pair_lubcontact.rst, "restart info")."""
 
 import re
 
-from conftest import coeff_line, run_deck, sphere_commands
+from conftest import coeff_line, lammps_version, run_deck, sphere_commands
 
 # two touching spheres (overlap 0.01), one sliding past the other: after
 # 100 steps the tangential spring is at its Coulomb cap mu_p k_n delta = 40
@@ -13,8 +13,11 @@ WARNING = ("WARNING: pair lubcontact: touching pairs with friction (1) start wit
            "tangential contact history, so their tangential contact forces start from 0: "
            "data files (write_data, read_data) do not hold it, restart files (write_restart, "
            "read_restart) do")
-# the largest tangential contact force of a pair, p4 of single()
-TANGENTIAL = ["compute pairs all pair/local p4", "compute ft all reduce max c_pairs",
+# the largest tangential contact force of a pair, p4 of single() (later LAMMPS,
+# 4Feb2025, reduces local values only when told 'inputs local')
+TANGENTIAL = ["compute pairs all pair/local p4",
+              "compute ft all reduce max c_pairs"
+              + (" inputs local" if lammps_version() > 20210929 else ""),
               "thermo_style custom step c_ft", "thermo_modify format float %.10g"]
 
 

@@ -4,9 +4,10 @@ hang) with exactly the error text of its row.
 
 A row is (id, deck, error text); a deck is built by one of the helpers
 below from a valid deck with one thing changed.  Another command's rows need
-one helper for its valid deck and then one line per row.  Debian's LAMMPS is
-built without LAMMPS_EXCEPTIONS, so every deck runs in a child process
-(conftest.run_deck) with a timeout."""
+one helper for its valid deck and then one line per row.  An error ends the
+process (Debian's LAMMPS has no exceptions; on those of later ones the
+launcher exits), so every deck runs in a child process (conftest.run_deck)
+with a timeout."""
 
 import collections
 import os
@@ -83,7 +84,7 @@ def remap_error(setting):
 PC = "pair_coeff (lubcontact)"
 PS = "pair_style lubcontact"
 CM = "compute lubcontact/micro"
-FILE = "pair_coeff (lubcontact): file bad.lubcontact"
+FILE = f"{PC}: file bad.lubcontact"
 COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
 

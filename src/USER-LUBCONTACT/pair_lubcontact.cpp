@@ -4,6 +4,7 @@
 
 #include "pair_lubcontact.h"
 
+#include "lubcontact_checks.h"
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 #include "pair_lubcontact_loop.h"
@@ -12,6 +13,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_deform.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "memory.h"
@@ -19,13 +21,15 @@
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "potential_file_reader.h"
 #include "update.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
+#include <map>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -37,6 +41,14 @@ namespace {
 // Order of the per-type-pair coefficients, in pair_coeff and in potential files.
 enum Coeff { C_ETA = 0, C_HMIN, C_HMAX, C_KN, C_KT, C_MU, C_KREP, NCOEFF };
 const char *const coeff_names[NCOEFF] = {"eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"};
+// what each may be (h_max must also exceed h_min), and why where it is not plain
+const LubContact::Range coeff_ranges[NCOEFF] = {
+    LubContact::at_least(0.0), LubContact::above(0.0),    LubContact::above(0.0),
+    LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
+    LubContact::at_least(0.0)};
+const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
+const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
+const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
 
 }    // namespace
 
@@ -60,6 +72,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   kernel = KERNEL_AUTO;
   use_avx2 = use_avx512 = kernel_reported = false;
   last_estimate = last_estimate_dt = -1.0;
+  history_checked = false;
 
   eta = hmin = hmax = kn = kt = mu = krep = nullptr;
   maxrad_type = nullptr;
@@ -299,17 +312,36 @@ void PairLubContact::prepare_lane_queues()
 
 /* ---------------------------------------------------------------------- */
 
-void PairLubContact::unstable(const char *what, int i, int j, double h)
+void PairLubContact::unstable(const char *what, int i, int j, double h, const char *input_fix)
 {
+  const std::string pair = fmt::format("pair lubcontact: {} between atoms {} and {} (gap h = "
+                                       "{:.6g})", what, atom->tag[i], atom->tag[j], h);
   // formatted first: error->one(file, line, string) is the overload declared [[noreturn]]
-  const std::string message = fmt::format(
-      "pair lubcontact: {} between atoms {} and {} (gap h = {:.6g}) at step {}: the explicit "
-      "integration has gone unstable. Reduce the timestep (the largest stable one estimated at "
-      "run start is printed in the log), raise k_n or h_min, or lower the shear rate; "
-      "overlap_limit = {} of the smaller diameter",
-      what, atom->tag[i], atom->tag[j], h, update->ntimestep, overlap_limit);
+  std::string message;
+  if (update->setupflag)
+    // no step has been integrated since the atoms were given (or last checked)
+    message = fmt::format("{} at the set-up of the run at step {}, before any step: the input, "
+                          "not the integration, is at fault: {}",
+                          pair, update->ntimestep, input_fix);
+  else
+    message = fmt::format(
+        "{} at step {}: the explicit integration has gone unstable. Reduce the timestep (the "
+        "largest stable one estimated at run start is printed in the log), raise k_n or h_min, "
+        "or lower the shear rate; overlap_limit = {} of the smaller diameter",
+        pair, update->ntimestep, overlap_limit);
   error->one(FLERR, message);
 }
+
+void PairLubContact::overlap_too_large(int i, int j, double h)
+{
+  const std::string input_fix = fmt::format(
+      "the spheres overlap by more than overlap_limit = {} of the smaller diameter; move them "
+      "apart, make them smaller or raise overlap_limit", overlap_limit);
+  unstable("overlap", i, j, h, input_fix.c_str());
+}
+
+static const char *const NON_FINITE_INPUT =
+    "check the atoms' positions, velocities, radii and masses";
 
 // Atom i's force has become non-finite: name the first of its pairs whose
 // force single() finds non-finite (the pair loop checks only the sum).
@@ -326,10 +358,10 @@ void PairLubContact::non_finite_force(int i)
     bool finite = std::isfinite(fforce);
     for (int k = 0; k < NSINGLE; k++) finite = finite && std::isfinite(svector[k]);
     if (jj == 0) first = j;
-    if (!finite) unstable("non-finite force", i, j, svector[S_GAP]);
+    if (!finite) unstable("non-finite force", i, j, svector[S_GAP], NON_FINITE_INPUT);
   }
   // finite pair forces whose sum overflowed: the first neighbour stands for them
-  unstable("non-finite force", i, first, NAN);
+  unstable("non-finite force", i, first, NAN, NON_FINITE_INPUT);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -383,11 +415,10 @@ void PairLubContact::settings(int narg, char **arg)
       else
         error->all(FLERR, "pair_style lubcontact: pump must be seed or kim/karrila, not {}", value);
     } else if (key == "overlap_limit") {
-      overlap_limit = utils::numeric(FLERR, value.c_str(), false, lmp);
-      if (overlap_limit <= 0.0 || overlap_limit > 1.0)
-        error->all(FLERR,
-                   "pair_style lubcontact: overlap_limit must be a fraction of the diameter in "
-                   "(0, 1], not {}", value);
+      overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
+                                                   "overlap_limit", value,
+                                                   LubContact::above_up_to(0.0, 1.0),
+                                                   "a fraction of the smaller diameter");
     } else if (key == "kernel") {
       if (value == "auto")
         kernel = KERNEL_AUTO;
@@ -436,23 +467,14 @@ void PairLubContact::coeff(int narg, char **arg)
                "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
                "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
                arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
+  std::string where = PAIR_COEFF;
   if (narg == 4)
-    read_parameter_file(arg[2], arg[3], values);
+    where = read_parameter_file(arg[2], arg[3], values);
   else
-    for (int k = 0; k < NCOEFF; k++) values[k] = utils::numeric(FLERR, arg[2 + k], false, lmp);
-
-  for (int k = 0; k < NCOEFF; k++)
-    if (values[k] < 0.0)
-      error->all(FLERR, "pair_coeff (lubcontact): {} must be >= 0, got {}", coeff_names[k],
-                 values[k]);
-  if (values[C_HMIN] <= 0.0)
-    error->all(FLERR, "pair_coeff (lubcontact): h_min must be > 0 (it regularises 1/h), got {}",
-               values[C_HMIN]);
-  if (values[C_HMIN] >= values[C_HMAX])
-    error->all(FLERR, "pair_coeff (lubcontact): h_min ({}) must be smaller than h_max ({})",
-               values[C_HMIN], values[C_HMAX]);
-  if (values[C_KN] <= 0.0)
-    error->all(FLERR, "pair_coeff (lubcontact): k_n must be > 0, got {}", values[C_KN]);
+    for (int k = 0; k < NCOEFF; k++)
+      if (!LubContact::parse_number(arg[2 + k], values[k]))
+        error->all(FLERR, "{}: {}", where, LubContact::not_a_number(coeff_names[k], arg[2 + k]));
+  check_coefficients(values, where);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -475,27 +497,108 @@ void PairLubContact::set_coeff(int i, int j, const double *values)
   krep[i][j] = values[C_KREP];
 }
 
-/* Named parameter set from a potential file: lines 'name eta h_min h_max
-   k_n k_t mu_p k_rep'; read on rank 0, broadcast. */
-
-void PairLubContact::read_parameter_file(const char *file, const char *name, double *values)
+// Each coefficient finite and in its range (where: the command, or file and line).
+void PairLubContact::check_coefficients(const double *values, const std::string &where)
 {
-  int found = 0;
+  for (int k = 0; k < NCOEFF; k++)
+    LubContact::check_range(error, FLERR, where, coeff_names[k], values[k], coeff_ranges[k],
+                            coeff_why[k]);
+  if (values[C_HMIN] >= values[C_HMAX])
+    error->all(FLERR, "{}: h_min ({}) must be smaller than h_max ({})", where, values[C_HMIN],
+               values[C_HMAX]);
+}
+
+/* Named parameter set from a parameter file: lines 'name eta h_min h_max
+   k_n k_t mu_p k_rep', text after '#' a comment.  Rank 0 reads the whole
+   file and finds its first malformed line (too few or too many words, a
+   value that is no number, a name given twice); every rank then stops
+   with it, or gets the set.  Numbers are tested before they are converted,
+   so no tokenizer exception is thrown.  Returns "pair_coeff (lubcontact):
+   file F line N", the set's place, for the range checks. */
+
+std::string PairLubContact::read_parameter_file(const char *file, const char *name,
+                                                double *values)
+{
+  std::string problem;    // the first thing wrong, said by every rank
+  int set_line = 0;
   if (comm->me == 0) {
-    PotentialFileReader reader(lmp, file, "lubcontact");
-    char *line;
-    while ((line = reader.next_line(1 + NCOEFF))) {
-      ValueTokenizer words(line);
-      if (words.next_string() != name) continue;
-      for (int k = 0; k < NCOEFF; k++) values[k] = words.next_double();
-      found = 1;
-      break;
+    try {
+      problem = scan_parameter_file(file, name, values, set_line);
+    } catch (std::exception &e) {    // (from LAMMPS's file helpers; none known to throw)
+      problem = fmt::format("reading parameter file {}: {}", file, e.what());
     }
   }
-  MPI_Bcast(&found, 1, MPI_INT, 0, world);
-  if (!found)
-    error->all(FLERR, "pair_coeff (lubcontact): no parameter set named {} in file {}", name, file);
+  int length = problem.size();
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  problem.resize(length);
+  MPI_Bcast(&problem[0], length, MPI_CHAR, 0, world);
+  if (length > 0) error->all(FLERR, "{}: {}", PAIR_COEFF, problem);
+  MPI_Bcast(&set_line, 1, MPI_INT, 0, world);
   MPI_Bcast(values, NCOEFF, MPI_DOUBLE, 0, world);
+  return fmt::format("{}: file {} line {}", PAIR_COEFF, file, set_line);
+}
+
+// Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
+// in values and its line number in set_line.
+std::string PairLubContact::scan_parameter_file(const char *file, const char *name,
+                                                double *values, int &set_line)
+{
+  const std::string path = utils::get_potential_file_path(file);
+  if (path.empty())
+    return fmt::format("cannot find parameter file {} (looked for in the current directory, "
+                       "then in the directory named by LAMMPS_POTENTIALS)", file);
+  const std::string units = utils::get_potential_units(path, "lubcontact");
+  if (!units.empty() && units != update->unit_style)
+    return fmt::format("parameter file {} is for units {}, but units {} are in use", file, units,
+                       update->unit_style);
+  FILE *fp = fopen(path.c_str(), "r");
+  if (!fp) return fmt::format("cannot open parameter file {}: {}", file, utils::getsyserror());
+
+  std::string problem;
+  std::map<std::string, int> first_line;    // of each set name
+  std::string text;
+  int lineno = 0;
+  char chunk[1024];
+  while (fgets(chunk, sizeof(chunk), fp)) {
+    text += chunk;
+    if (text.back() != '\n' && !feof(fp)) continue;    // the rest of a long line
+    lineno++;
+    const std::vector<std::string> words = utils::split_words(utils::trim_comment(text));
+    text.clear();
+    if (words.empty()) continue;
+    const std::string at = fmt::format("file {} line {}", file, lineno);
+    const int nwords = words.size();
+    if (nwords != 1 + NCOEFF) {
+      std::string detail = "missing:";
+      if (nwords > 1 + NCOEFF)
+        detail = "extra word '" + words[1 + NCOEFF] + "'";
+      else
+        for (int k = nwords - 1; k < NCOEFF; k++) detail += std::string(" ") + coeff_names[k];
+      problem = fmt::format("{}: expected '{}', got {} word{} ({})", at, COEFF_LINE, nwords,
+                            nwords == 1 ? "" : "s", detail);
+      break;
+    }
+    auto seen = first_line.find(words[0]);
+    if (seen != first_line.end()) {
+      problem = fmt::format("{}: parameter set {} is defined twice (first on line {})", at,
+                            words[0], seen->second);
+      break;
+    }
+    first_line[words[0]] = lineno;
+    double row[NCOEFF];
+    for (int k = 0; k < NCOEFF && problem.empty(); k++)
+      if (!LubContact::parse_number(words[1 + k], row[k]))
+        problem = fmt::format("{}: {}", at, LubContact::not_a_number(coeff_names[k], words[1 + k]));
+    if (!problem.empty()) break;
+    if (words[0] == name) {
+      for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
+      set_line = lineno;
+    }
+  }
+  fclose(fp);
+  if (problem.empty() && set_line == 0)
+    problem = fmt::format("no parameter set named {} in file {}", name, file);
+  return problem;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -510,6 +613,18 @@ void PairLubContact::init_style()
     error->all(FLERR,
                "pair lubcontact needs the velocities of ghost atoms for its relative velocities: "
                "add 'comm_modify vel yes'");
+
+  // a deforming box moves the images of atoms across its boundaries: only
+  // with remap v do their ghosts carry the velocity difference (Lees-Edwards)
+  for (int k = 0; k < modify->nfix; k++) {
+    auto deform = dynamic_cast<FixDeform *>(modify->fix[k]);
+    if (deform && deform->remapflag != Domain::V_REMAP)
+      error->all(FLERR,
+                 "pair lubcontact needs 'remap v' in fix deform {}, not remap {}: the relative "
+                 "velocities across the deforming boundaries need the ghost atoms' velocities "
+                 "shifted by the box velocity",
+                 deform->id, deform->remapflag == Domain::X_REMAP ? "x" : "none");
+  }
 
   // a standard half list out to (largest radii + h_max), with pair history
   LubContactCompat::request_history_list(neighbor, this, instance_me);
@@ -550,6 +665,8 @@ void PairLubContact::init_style()
     local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local, maxrad_type, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
+  // here, before the neighbour lists are set up with h_max in the cutoff
+  check_hmax_against_radii();
 }
 
 // Whether this build has the AVX2 loop and the CPU can run it.
@@ -577,11 +694,49 @@ bool PairLubContact::cpu_has_avx512()
 
 void PairLubContact::setup()
 {
-  check_hmax_against_radii();
+  if (!history_checked) warn_if_no_history();
   if (estimate_flag) estimate_stable_timestep();
 }
 
+// At the first run set-up (lists and histories are in place): touching pairs
+// with friction whose tangential histories are all zero have none, which is
+// what a data file gives.  Said once; later contacts start from zero rightly.
+void PairLubContact::warn_if_no_history()
+{
+  history_checked = true;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  double local[2] = {0.0, 0.0}, total[2];    // such pairs, those of them with a history
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int it = type[i], jt = type[j];
+      double del[3];
+      for (int k = 0; k < 3; k++) del[k] = x[i][k] - x[j][k];
+      const double radsum = radius[i] + radius[j];
+      if (dot3(del, del) >= radsum * radsum || mu[it][jt] <= 0.0 || kt[it][jt] <= 0.0) continue;
+      // with newton off a pair with a ghost is also on the ghost's own rank
+      const double w = (j < atom->nlocal || force->newton_pair) ? 1.0 : 0.5;
+      const double *u = &fix_history->firstvalue[i][SIZE_HISTORY * jj];
+      local[0] += w;
+      if (u[0] != 0.0 || u[1] != 0.0 || u[2] != 0.0) local[1] += w;
+    }
+  }
+  MPI_Allreduce(local, total, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (total[0] > 0.0 && total[1] == 0.0 && comm->me == 0)
+    error->warning(FLERR,
+                   "pair lubcontact: touching pairs with friction ({:.0f}) start without "
+                   "tangential contact history, so their tangential contact forces start from "
+                   "0: data files (write_data, read_data) do not hold it, restart files "
+                   "(write_restart, read_restart) do",
+                   total[0]);
+}
+
 // The series need h_eff / a < 1: h_max must stay below the smallest radius.
+// (Over the type pairs set by pair_coeff: mixed ones, set later, lie between.)
 void PairLubContact::check_hmax_against_radii()
 {
   double local_min = INFINITY, min_radius;
@@ -589,7 +744,8 @@ void PairLubContact::check_hmax_against_radii()
   MPI_Allreduce(&local_min, &min_radius, 1, MPI_DOUBLE, MPI_MIN, world);
   double max_hmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) max_hmax = MAX(max_hmax, hmax[i][j]);
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j]) max_hmax = MAX(max_hmax, hmax[i][j]);
   if (max_hmax >= min_radius)
     error->all(FLERR,
                "pair lubcontact: h_max {} must be smaller than the smallest sphere radius {} "

@@ -4,6 +4,7 @@
 
 #include "fix_lubcontact_drag.h"
 
+#include "lubcontact_checks.h"
 #include "lubcontact_drag.h"
 
 #include "atom.h"
@@ -23,8 +24,13 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using LubContact::above;
+using LubContact::at_least;
+using LubContact::check_range;
+using LubContact::numeric_argument;
 
 namespace {
+const char *const WHERE = "fix lubcontact/drag";
 // moment of inertia of a solid sphere over m a^2, as fix nve/sphere assumes
 constexpr double SPHERE_INERTIA = 0.4;
 // below a tenth of the critical timestep the explicit decay of the velocity,
@@ -40,26 +46,18 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (iarg + 2 > narg) error->all(FLERR, "fix lubcontact/drag: keyword {} needs a value", key);
+    if (iarg + 2 > narg) error->all(FLERR, "{}: keyword {} needs a value", WHERE, key);
     const std::string value = arg[iarg + 1];
     if (key == "eta") {
-      if (value != "pair") {
-        eta_given = utils::numeric(FLERR, value.c_str(), false, lmp);
-        if (!std::isfinite(eta_given) || eta_given <= 0.0)
-          error->all(FLERR,
-                     "fix lubcontact/drag: eta must be a finite number > 0 or 'pair', not {}",
-                     value);
-      }
+      if (value != "pair")
+        eta_given = numeric_argument(error, FLERR, WHERE, "eta", value, above(0.0),
+                                     "or 'pair' for pair lubcontact's");
     } else if (key == "scale") {
-      if (value.compare(0, 2, "v_") == 0) {
+      if (value.compare(0, 2, "v_") == 0)
         scale_var = value.substr(2);
-      } else {
-        scale = utils::numeric(FLERR, value.c_str(), false, lmp);
-        if (!std::isfinite(scale) || scale < 0.0)
-          error->all(FLERR,
-                     "fix lubcontact/drag: scale must be a finite number >= 0 or v_name, not {}",
-                     value);
-      }
+      else
+        scale = numeric_argument(error, FLERR, WHERE, "scale", value, at_least(0.0),
+                                 "or v_name");
     } else if (key == "rotation") {
       if (value != "yes" && value != "no")
         error->all(FLERR, "fix lubcontact/drag: rotation must be yes or no, not {}", value);
@@ -186,10 +184,7 @@ double FixLubContactDrag::current_scale()
 {
   if (scale_ivar < 0) return scale;
   const double value = input->variable->compute_equal(scale_ivar);
-  if (!std::isfinite(value) || value < 0.0)
-    error->all(FLERR,
-               "fix lubcontact/drag: variable {} (keyword scale) is {}, not a finite number >= 0",
-               scale_var, value);
+  check_range(error, FLERR, WHERE, "scale (variable " + scale_var + ")", value, at_least(0.0));
   return value;
 }
 

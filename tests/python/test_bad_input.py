@@ -65,6 +65,11 @@ def stress(args):
     return deck(extra=[f"compute C all lubcontact/stress {args}"])
 
 
+def drag(args, *before):
+    """fix lubcontact/drag with args (the eta of pair lubcontact by default)."""
+    return deck(extra=list(before) + [f"fix drag all lubcontact/drag {args}"], run="run 1")
+
+
 def with_commands(*commands):
     return deck(extra=list(commands))
 
@@ -84,6 +89,7 @@ def remap_error(setting):
 PC = "pair_coeff (lubcontact)"
 PS = "pair_style lubcontact"
 CM = "compute lubcontact/micro"
+FD = "fix lubcontact/drag"
 FILE = f"{PC}: file bad.lubcontact"
 COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
@@ -225,6 +231,29 @@ CASES = [
     ("stress unknown", stress("foo yes"),
      "compute lubcontact/stress: unknown keyword foo (expected kinetic)"),
 
+    # ---- fix lubcontact/drag
+    ("drag eta -1", drag("eta -1"),
+     f"{FD}: eta must be > 0 (or 'pair' for pair lubcontact's), got -1"),
+    ("drag eta 0", drag("eta 0"), f"{FD}: eta must be > 0 (or 'pair' for pair lubcontact's), got 0"),
+    ("drag eta 1e400", drag("eta 1e400"),
+     f"{FD}: eta must be finite and > 0 (or 'pair' for pair lubcontact's), got inf {INF}"),
+    ("drag eta thick", drag("eta thick"), f"{FD}: eta must be a number, got 'thick'"),
+    ("drag scale -0.5", drag("scale -0.5"), f"{FD}: scale must be >= 0 (or v_name), got -0.5"),
+    ("drag scale 1e999", drag("scale 1e999"),
+     f"{FD}: scale must be finite and >= 0 (or v_name), got inf {INF}"),
+    ("drag scale lots", drag("scale lots"), f"{FD}: scale must be a number, got 'lots'"),
+    ("drag scale v_missing", drag("scale v_missing"),
+     f"{FD}: variable missing (keyword scale) does not exist"),
+    ("drag scale atom variable", drag("scale v_s", "variable s atom 1.0"),
+     f"{FD}: variable s (keyword scale) must be equal-style"),
+    ("drag scale variable -1", drag("scale v_s", "variable s equal -1"),
+     f"{FD}: scale (variable s) must be >= 0, got -1"),
+    ("drag rotation maybe", drag("rotation maybe"), f"{FD}: rotation must be yes or no, not maybe"),
+    ("drag origin middle", drag("origin middle"), f"{FD}: origin must be lower or center, not middle"),
+    ("drag no value", drag("eta 0.1 origin"), f"{FD}: keyword origin needs a value"),
+    ("drag unknown", drag("drag 2"),
+     f"{FD}: unknown keyword drag (expected eta, scale, rotation or origin)"),
+
     # ---- at run set-up
     ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
      remap_error("x")),
@@ -242,7 +271,8 @@ CASES = [
 
 # a sample also run on 2 ranks, of each kind of error there is
 ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
-                "micro pdf h_lo -1e400", "deform remap x", "initial overlap"]
+                "micro pdf h_lo -1e400", "deform remap x", "initial overlap", "drag eta 1e400",
+                "drag scale variable -1"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
@@ -282,6 +312,7 @@ def test_the_valid_decks_run(tmp_path):
     # each helper's deck, unchanged, runs: the rows differ from it by their error only
     base_file = param_file(BASE_LINE)
     for case_deck in (deck(), base_file, micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
+                      drag("eta 0.1 scale v_s rotation no origin center", "variable s equal 2"),
                       with_commands("fix D all deform 1 x erate 0.01 remap v"),
                       deck(pair_coeff=f"pair_coeff * * "
                                       f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):

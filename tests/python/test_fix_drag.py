@@ -4,7 +4,6 @@ affine flow of the deforming box."""
 
 import math
 import os
-import re
 
 import numpy as np
 import pytest
@@ -196,7 +195,7 @@ def test_group_members_only():
     lmp.close()
 
 
-# ---- stability and errors ---------------------------------------------------
+# ---- stability and errors (the arguments' errors are rows of test_bad_input.py)
 
 
 def critical_scale(d=1.0):
@@ -244,35 +243,6 @@ def test_inaccurate_timestep_warns(tmp_path):
     rc, screen, _ = run_deck(one_sphere(fix=f"eta 0.1 scale {scale!r}") + ["run 1"], tmp_path)
     assert rc == 0
     assert "WARNING: fix lubcontact/drag: the timestep 0.001 is more than a tenth" in screen
-
-
-# (LAMMPS 4Feb2025's utils::numeric itself refuses a literal that overflows)
-OVERFLOW = r"|Floating point number {} in input script or data file is out of range"
-BAD_FIX_ARGUMENTS = [
-    ("eta", r"fix lubcontact/drag: keyword eta needs a value"),
-    ("eta -1", r"eta must be a finite number > 0 or 'pair', not -1"),
-    ("eta 0", r"eta must be a finite number > 0 or 'pair', not 0"),
-    ("eta 1e400", r"eta must be a finite number > 0 or 'pair', not 1e400" + OVERFLOW.format("1e400")),
-    ("eta thick", r"Expected floating point parameter instead of 'thick'"),
-    ("scale -0.5", r"scale must be a finite number >= 0 or v_name, not -0.5"),
-    ("scale 1e999", r"scale must be a finite number >= 0 or v_name, not 1e999" + OVERFLOW.format("1e999")),
-    ("scale v_missing", r"fix lubcontact/drag: variable missing \(keyword scale\) does not exist"),
-    ("rotation maybe", r"rotation must be yes or no, not maybe"),
-    ("origin middle", r"origin must be lower or center, not middle"),
-    ("drag 2", r"unknown keyword drag \(expected eta, scale, rotation or origin\)"),
-]
-
-
-@pytest.mark.parametrize("args,expected", BAD_FIX_ARGUMENTS)
-def test_bad_arguments(tmp_path, args, expected):
-    message = screen_error(tmp_path, one_sphere(fix=args) + ["run 0"])
-    assert re.search(expected, message), message
-
-
-def test_scale_variable_must_be_equal_style(tmp_path):
-    cmds = one_sphere()[:-1] + ["variable s atom 1.0", "fix drag all lubcontact/drag eta 0.1 scale v_s",
-                                "run 0"]
-    assert "variable s (keyword scale) must be equal-style" in screen_error(tmp_path, cmds)
 
 
 def test_needs_remap_v(tmp_path):

@@ -1,0 +1,163 @@
+"""The paper's check of its co-moving assumption: the shear-reversal protocol
+with and without fix lubcontact/drag (examples/reversal/in.reversal, -var
+drag_scale 0 and 1), at the same seeds, for one or more settings.
+
+    PYTHONPATH=python /usr/bin/python3 -m lubcontact.drag_check --out DIR \\
+        [--setting N,gdot,dt ...] [--realisations 4] [--jobs 2] [--no-run | --resume]
+
+Each setting (default: the quick scale's N 400, gdot 0.003, dt 0.001) runs
+its realisations into DIR/N<N>_gdot<gdot>_dt<dt>/drag<0|1>/. DIR/drag_check.md
+gives, per setting, the mean and standard error over realisations of the
+steady relative viscosity (pair shear stress / (eta_f gdot), second half of
+the pre-shear), the steady contact share, the sigma^l plateau after reversal
+(mean of sigma^l / steady sigma^l over strains 3e-4 to 1e-2) and the minimum
+of sigma / steady sigma after reversal, with and without the drag, and their
+differences; DIR/drag_check.png overlays the transients.
+"""
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+from . import analysis, reversal
+
+ETA_F = 0.1                 # eta of the parameter set 'base' (potentials/ness_sun.lubcontact)
+PLATEAU = (3e-4, 1e-2)      # strains after reversal over which sigma^l / steady is averaged
+MINIMUM_FROM = 1e-3         # the stress minimum is sought from this strain after reversal on
+
+
+def setting_key(N, rate, dt):
+    return f"N{N}_gdot{rate:g}_dt{dt:g}"
+
+
+def realisation_summary(table, rate):
+    """The compared quantities of one realisation."""
+    steady_s = analysis.steady_mean(table, "s")
+    steady_l = analysis.steady_mean(table, "s_l")
+    rev = analysis.reversed_phase(table)
+    strain = rev["strain"]
+    window = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
+    min_strain, min_value = analysis.minimum(strain, rev["s"] / steady_s, lo=MINIMUM_FROM)
+    return dict(eta_r=steady_s / (ETA_F * rate),
+                contact_share=analysis.steady_mean(table, "s_c") / steady_s,
+                plateau=float(np.mean(rev["s_l"][window] / steady_l)),
+                sigma_min=min_value, sigma_min_strain=min_strain)
+
+
+QUANTITIES = [("eta_r", "steady relative viscosity sigma/(eta_f gdot)"),
+              ("contact_share", "steady contact share sigma^c/sigma"),
+              ("plateau", "sigma^l/steady, mean over strain 3e-4..1e-2 after reversal"),
+              ("sigma_min", "minimum of sigma/steady after reversal"),
+              ("sigma_min_strain", "strain of that minimum")]
+
+
+def mean_and_error(values):
+    values = np.asarray(values, dtype=float)
+    return float(values.mean()), float(values.std(ddof=1) / np.sqrt(len(values)))
+
+
+def compare(without, with_drag):
+    """{quantity: (mean0, se0, mean1, se1, difference, its se)} over realisations."""
+    out = {}
+    for q, _ in QUANTITIES:
+        m0, e0 = mean_and_error([s[q] for s in without])
+        m1, e1 = mean_and_error([s[q] for s in with_drag])
+        out[q] = (m0, e0, m1, e1, m1 - m0, float(np.hypot(e0, e1)))
+    return out
+
+
+def report_lines(key, n, comparison):
+    lines = [f"### {key} ({n} realisations each)", "",
+             "| quantity | no drag | with drag | difference | relative |", "|---|---|---|---|---|"]
+    for q, label in QUANTITIES:
+        m0, e0, m1, e1, d, ed = comparison[q]
+        lines.append(f"| {label} | {m0:.4g} ± {e0:.2g} | {m1:.4g} ± {e1:.2g} | "
+                     f"{d:+.3g} ± {ed:.2g} | {100 * d / m0:+.1f} ± {100 * ed / abs(m0):.1f} % |")
+    return lines + [""]
+
+
+def draw(curves, path):
+    """sigma/steady and sigma^l/steady after reversal, mean ± SE, per setting and drag."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for (key, drag), (strain, series) in sorted(curves.items()):
+        for ax, column in zip(axes, ("s", "s_l")):
+            mean, se = series[column]
+            line, = ax.plot(strain, mean, "-" if drag else "--", label=f"{key}, drag {drag}")
+            ax.fill_between(strain, mean - se, mean + se, color=line.get_color(), alpha=0.2)
+    for ax, name in zip(axes, ("sigma / steady", "sigma^l / steady")):
+        ax.set_xscale("log")
+        ax.set_xlabel("strain after reversal")
+        ax.set_ylabel(name)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def normalised_transients(tables):
+    """Strain after reversal and {column: (mean, se)} of column / its steady value."""
+    scaled = []
+    for t in tables:
+        rev = analysis.reversed_phase(t)
+        scaled.append({c: rev[c] / analysis.steady_mean(t, c) for c in ("s", "s_l")})
+    strain = analysis.reversed_phase(tables[0])["strain"]
+    series = {}
+    for c in ("s", "s_l"):
+        stack = np.array([s[c] for s in scaled])
+        series[c] = (stack.mean(axis=0), stack.std(axis=0, ddof=1) / np.sqrt(len(stack)))
+    return strain, series
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--setting", action="append", default=None, metavar="N,GDOT,DT",
+                        help="a setting to compare at (repeatable; default 400,0.003,0.001)")
+    parser.add_argument("--realisations", type=int, default=4)
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--no-run", action="store_true",
+                        help="run nothing: compare what an earlier run left in DIR")
+    parser.add_argument("--resume", action="store_true",
+                        help="run only the realisations that DIR does not hold finished")
+    args = parser.parse_args(argv)
+    out = os.path.abspath(args.out)
+    settings_list = []
+    for text in args.setting or ["400,0.003,0.001"]:
+        N, rate, dt = text.split(",")
+        settings_list.append((int(N), float(rate), float(dt)))
+    cases = []
+    for N, rate, dt in settings_list:
+        settings = dict(reversal.SCALES["quick"], N=N, dt=dt, rates=(rate,))
+        for drag in (0, 1):
+            cases.append(dict(key=(setting_key(N, rate, dt), drag), settings=settings, rate=rate,
+                              extra=["-var", "drag_scale", str(drag)],
+                              dir=os.path.join(out, setting_key(N, rate, dt), f"drag{drag}")))
+    tables = reversal.run_cases(cases, args.realisations, args.jobs, reuse=args.no_run,
+                                resume=args.resume)
+    lines = ["# Drag check: in.reversal with and without fix lubcontact/drag", "",
+             "Mean ± standard error over realisations (seeds 1..R, the same with and without "
+             "drag); relative = difference / no-drag mean.", ""]
+    curves = {}
+    for N, rate, dt in settings_list:
+        key = setting_key(N, rate, dt)
+        summaries = {drag: [realisation_summary(t, rate) for t in tables[(key, drag)]]
+                     for drag in (0, 1)}
+        lines += report_lines(f"{key} (St {10 * rate:g})", len(summaries[0]),
+                              compare(summaries[0], summaries[1]))
+        for drag in (0, 1):
+            curves[(key, drag)] = normalised_transients(tables[(key, drag)])
+    draw(curves, os.path.join(out, "drag_check.png"))
+    path = os.path.join(out, "drag_check.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -15,6 +15,7 @@ import re
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -82,9 +83,14 @@ def loop_times(output):
     return [float(m) for m in re.findall(r"^Loop time of (\S+) on", output, re.M)]
 
 
+def section_times(output, section):
+    """Time (seconds, average over ranks) of a section of LAMMPS's timing breakdown
+    (Pair, Modify, ...) in every run of an output, in order."""
+    return [float(m) for m in re.findall(rf"^{section}\s*\|\s*\S+\s*\|\s*(\S+)", output, re.M)]
+
+
 def pair_times(output):
-    """Pair time (seconds, average over ranks) of every run in a LAMMPS output, in order."""
-    return [float(m) for m in re.findall(r"^Pair\s*\|\s*\S+\s*\|\s*(\S+)", output, re.M)]
+    return section_times(output, "Pair")
 
 
 def max_rss_kbytes(output):
@@ -106,6 +112,8 @@ def model_lines(name):
     d_small, d_large = 2.4 / 2.8, 1.2        # the diameters of examples/packing/in.packing
     if name == "lubcontact":
         return [f"pair_style lubcontact", f"pair_coeff * * {PARAMS} base"]
+    if name == "lubcontact+drag":
+        return model_lines("lubcontact") + ["fix drag all lubcontact/drag"]
     if name == "lubcontact-squeeze":
         return [f"pair_style lubcontact lubrication squeeze", f"pair_coeff * * {PARAMS} base"]
     if name == "lubcontact-contact":
@@ -122,7 +130,7 @@ def model_lines(name):
     raise ValueError(name)
 
 
-NEWTON = {"lubcontact": "on", "lubcontact-squeeze": "on", "lubcontact-contact": "on", "gran": "on",
+NEWTON = {"lubcontact": "on", "lubcontact+drag": "on", "lubcontact-squeeze": "on", "lubcontact-contact": "on", "gran": "on",
           "lubpoly+gran": "off"}
 
 
@@ -152,6 +160,17 @@ run {int(round(0.05 / (0.01 * dt)))}
 write_data {path}
 """
     run_deck(deck, ranks=ranks)
+
+
+def developed_states(Ns, phis):
+    """(N, phi, data file) of a developed state (develop_state) for every packing,
+    phi the outer loop; each file lasts until the next one is made."""
+    for phi in phis:
+        for N in Ns:
+            with tempfile.TemporaryDirectory() as tmp:
+                data = os.path.join(tmp, "state.data")
+                develop_state(N, phi, data)
+                yield N, phi, data
 
 
 def timing_deck(model, data, steps, dt=0.001, warmup=100):

@@ -27,7 +27,6 @@ of runs made one after the other.
 import argparse
 import os
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
@@ -44,46 +43,42 @@ def main(argv=None):
     parser.add_argument("--steps", type=int, default=2000)
     args = parser.parse_args(argv)
     rows = []
-    for phi in args.phi:
-        for N in args.N:
-            with tempfile.TemporaryDirectory() as tmp:
-                data = os.path.join(tmp, "state.data")
-                lcbench.develop_state(N, phi, data)
-                for ranks in args.ranks:
-                    times = {m: [] for m in MODELS}
-                    memory = {}
-                    together = []
-                    for _ in range(args.repeats):
-                        for model in MODELS:    # interleaved
-                            t, mem, _ = lcbench.time_per_step(model, data, args.steps, ranks)
-                            times[model].append(t)
-                            memory[model] = mem
-                        if ranks == 1 and (os.cpu_count() or 1) >= 2:
-                            gran_speedup = max(1, round(times["lubcontact"][-1] / times["gran"][-1]))
-                            t = lcbench.times_per_step_together(
-                                {"lubcontact": args.steps, "gran": gran_speedup * args.steps}, data)
-                            together.append(t["lubcontact"] / t["gran"])
-                    med = {m: lcbench.median(t) for m, t in times.items()}
-                    row = dict(N=N, phi=phi, ranks=ranks)
-                    row.update({f"{m}_us_per_step": 1e6 * med[m] for m in MODELS})
-                    row["lubcontact_over_gran"] = med["lubcontact"] / med["gran"]
-                    # the two runs of one repeat are neighbours in time: their ratio
-                    # shows how far the host's drifts move it
-                    per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
-                    row["lubcontact_over_gran_min"] = min(per_repeat)
-                    row["lubcontact_over_gran_max"] = max(per_repeat)
-                    stats = (lcbench.median(together), min(together), max(together)) \
-                        if together else (float("nan"),) * 3
-                    row.update(zip(("together_lubcontact_over_gran", "together_min",
-                                    "together_max"), stats))
-                    row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
-                    row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
-                    row["contact_only_over_gran"] = med["lubcontact-contact"] / med["gran"]
-                    row["lubcontact_mbytes_per_rank"] = memory["lubcontact"]
-                    row["spread_lubcontact"] = (max(times["lubcontact"]) - min(times["lubcontact"])) \
-                        / med["lubcontact"]
-                    rows.append(row)
-                    lcbench.print_row(row)
+    for N, phi, data in lcbench.developed_states(args.N, args.phi):
+        for ranks in args.ranks:
+            times = {m: [] for m in MODELS}
+            memory = {}
+            together = []
+            for _ in range(args.repeats):
+                for model in MODELS:    # interleaved
+                    t, mem, _ = lcbench.time_per_step(model, data, args.steps, ranks)
+                    times[model].append(t)
+                    memory[model] = mem
+                if ranks == 1 and (os.cpu_count() or 1) >= 2:
+                    gran_speedup = max(1, round(times["lubcontact"][-1] / times["gran"][-1]))
+                    t = lcbench.times_per_step_together(
+                        {"lubcontact": args.steps, "gran": gran_speedup * args.steps}, data)
+                    together.append(t["lubcontact"] / t["gran"])
+            med = {m: lcbench.median(t) for m, t in times.items()}
+            row = dict(N=N, phi=phi, ranks=ranks)
+            row.update({f"{m}_us_per_step": 1e6 * med[m] for m in MODELS})
+            row["lubcontact_over_gran"] = med["lubcontact"] / med["gran"]
+            # the two runs of one repeat are neighbours in time: their ratio
+            # shows how far the host's drifts move it
+            per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
+            row["lubcontact_over_gran_min"] = min(per_repeat)
+            row["lubcontact_over_gran_max"] = max(per_repeat)
+            stats = (lcbench.median(together), min(together), max(together)) \
+                if together else (float("nan"),) * 3
+            row.update(zip(("together_lubcontact_over_gran", "together_min",
+                            "together_max"), stats))
+            row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]
+            row["squeeze_over_full"] = med["lubcontact-squeeze"] / med["lubcontact"]
+            row["contact_only_over_gran"] = med["lubcontact-contact"] / med["gran"]
+            row["lubcontact_mbytes_per_rank"] = memory["lubcontact"]
+            row["spread_lubcontact"] = (max(times["lubcontact"]) - min(times["lubcontact"])) \
+                / med["lubcontact"]
+            rows.append(row)
+            lcbench.print_row(row)
     lcbench.write_results("pair_cost", rows, argv, f"medians of {args.repeats} interleaved "
                           f"repeats of {args.steps} steps; spread = (max-min)/median")
     return rows

@@ -25,6 +25,7 @@ Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
 Pair    | 0.39       | 0.41       | 0.43       |   0.0 | 81.13
 Neigh   | 0.0056     | 0.0056     | 0.0056     |   0.0 |  0.81
+Modify  | 0.02       | 0.025      | 0.03       |   0.0 |  5.00
 Loop time of 7.0 on 2 procs for 2000 steps with 1000 atoms
 Pair    | 5.5        | 5.75       | 6.0        |   1.2 | 82.14
 """
@@ -37,6 +38,7 @@ def test_loop_times_in_order():
 def test_pair_times_are_the_averages_in_order():
     assert lcbench.pair_times(BREAKDOWN) == [0.41, 5.75]
     assert lcbench.pair_times(OUTPUT) == []
+    assert lcbench.section_times(BREAKDOWN, "Modify") == [0.025]
 
 
 def test_memory_is_the_largest_average():

@@ -4,7 +4,7 @@
 
 docs/performance.md keeps its prose; everything between a line
 `<!-- bench:NAME -->` and the next `<!-- /bench -->` is replaced by the table
-NAME made from the results (cost, scaling, stability, accuracy, pareto), and
+NAME made from the results (cost, scaling, stability, accuracy, pareto, drag), and
 the charts are copied to docs/images/. So every number in the page comes from
 a bench/run.
 """
@@ -86,6 +86,16 @@ def cost():
         provenance(comments)
 
 
+def drag():
+    rows, comments = read("drag_cost")
+    return table(["N", "phi", "drag µs/step", "fix nve/sphere + fix deform µs/step",
+                  "drag / pair time (median, min – max)"],
+                 [[r["N"], r["phi"], fmt(r["drag_us_per_step"]),
+                   fmt(r.get("other_fixes_us_per_step", "nan")),
+                   f"{fmt(r['drag_over_pair'])} ({fmt(r['drag_over_pair_min'])} – "
+                   f"{fmt(r['drag_over_pair_max'])})"] for r in rows]) + [""] + provenance(comments)
+
+
 def scaling():
     rows, comments = read("scaling")
     return table(["N", "ranks", "µs/step", "CPU ns per particle-step", "parallel efficiency",
@@ -146,7 +156,8 @@ def pareto():
     return out
 
 
-TABLES = dict(cost=cost, scaling=scaling, stability=stability, accuracy=accuracy, pareto=pareto)
+TABLES = dict(cost=cost, scaling=scaling, stability=stability, accuracy=accuracy, pareto=pareto,
+              drag=drag)
 
 
 def main():

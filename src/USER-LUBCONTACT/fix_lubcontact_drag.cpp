@@ -40,8 +40,8 @@ constexpr double ACCURATE_FRACTION = 0.1;
 
 FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta_given(-1.0), eta(0.0), scale(1.0), scale_ivar(-1), rotation(true),
-    origin(Origin::Lower), nlevels_respa(0), unit_critical_dt(INFINITY), power_local(0.0),
-    power_total(0.0), power_summed(false), nmax(0), drag(nullptr), pair_eta(nullptr)
+    origin(Origin::Lower), nlevels_respa(0), unit_critical_dt(INFINITY), eta_scaled(0.0),
+    power_total(0.0), power_step(-1), nmax(0), drag(nullptr), pair_eta(nullptr)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -208,52 +208,40 @@ void FixLubContactDrag::post_force(int /*vflag*/)
     array_atom = drag;
   }
   if (pair_eta) eta = pair_eta[1][1];    // fix adapt may change it
-  const double eta_scaled = current_scale() * eta;
+  eta_scaled = current_scale() * eta;
   check_stability(eta_scaled);
 
   // the affine flow of the box: zero at its lower corner plus the rate of
   // that corner (LAMMPS's own streaming velocity), or zero at its centre
   const double *h = domain->h;
-  double x0[3], u0[3];
-  if (origin == Origin::Lower) {
-    for (int k = 0; k < 3; k++) {
-      x0[k] = domain->boxlo[k];
-      u0[k] = domain->h_ratelo[k];
-    }
-  } else {
-    x0[0] = domain->boxlo[0] + 0.5 * (h[0] + h[5] + h[4]);
-    x0[1] = domain->boxlo[1] + 0.5 * (h[1] + h[3]);
-    x0[2] = domain->boxlo[2] + 0.5 * h[2];
-    u0[0] = u0[1] = u0[2] = 0.0;
-  }
-  const LubContact::ImposedFlow flow = LubContact::box_flow(domain->h_inv, domain->h_rate, x0, u0);
-  double spin[3];
-  LubContact::flow_spin(flow, spin);
+  using LubContact::Vec3;
+  const Vec3 lower{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
+  const LubContact::ImposedFlow flow = (origin == Origin::Lower)
+      ? LubContact::box_flow(domain->h_inv, domain->h_rate, lower, Vec3::load(domain->h_ratelo))
+      : LubContact::box_flow(domain->h_inv, domain->h_rate,
+                             lower + 0.5 * Vec3{h[0] + h[5] + h[4], h[1] + h[3], h[2]},
+                             Vec3{0.0, 0.0, 0.0});
+  const Vec3 spin = LubContact::flow_spin(flow);
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  power_local = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) {
       for (int k = 0; k < 6; k++) drag[i][k] = 0.0;
       continue;
     }
-    double u[3];
-    LubContact::flow_velocity(flow, x[i], u);
-    const LubContact::SphereDrag d =
-        LubContact::stokes_drag(eta_scaled, radius[i], v[i], omega[i], u, spin, rotation);
-    for (int k = 0; k < 3; k++) {
-      f[i][k] += d.force[k];
-      torque[i][k] += d.torque[k];
-      drag[i][k] = d.force[k];
-      drag[i][3 + k] = d.torque[k];
-    }
-    power_local += d.power;
+    const Vec3 u = LubContact::flow_velocity(flow, Vec3::load(x[i]));
+    const LubContact::SphereDrag d = LubContact::stokes_drag(
+        eta_scaled, radius[i], Vec3::load(v[i]), Vec3::load(omega[i]), u, spin, rotation);
+    LubContact::store3(f[i], Vec3::load(f[i]) + d.force);
+    LubContact::store3(torque[i], Vec3::load(torque[i]) + d.torque);
+    LubContact::store3(drag[i], d.force);
+    LubContact::store3(drag[i] + 3, d.torque);
   }
-  power_summed = false;
+  power_step = -1;
 }
 
 void FixLubContactDrag::post_force_respa(int vflag, int ilevel, int /*iloop*/)
@@ -261,12 +249,20 @@ void FixLubContactDrag::post_force_respa(int vflag, int ilevel, int /*iloop*/)
   if (ilevel == nlevels_respa - 1) post_force(vflag);
 }
 
-// Power the drag dissipates, summed over the group.
+// Power the drag dissipates, summed over the group: from the drag of the
+// last step (only when asked for, so the steps that output nothing skip it).
 double FixLubContactDrag::compute_scalar()
 {
-  if (!power_summed) {
-    MPI_Allreduce(&power_local, &power_total, 1, MPI_DOUBLE, MPI_SUM, world);
-    power_summed = true;
+  if (!drag) return 0.0;    // before the first run
+  if (power_step != update->ntimestep) {
+    double local = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit)
+        local += LubContact::drag_power(
+            eta_scaled, atom->radius[i],
+            {LubContact::Vec3::load(drag[i]), LubContact::Vec3::load(drag[i] + 3)});
+    MPI_Allreduce(&local, &power_total, 1, MPI_DOUBLE, MPI_SUM, world);
+    power_step = update->ntimestep;
   }
   return power_total;
 }

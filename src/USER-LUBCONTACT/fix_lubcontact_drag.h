@@ -50,8 +50,9 @@ class FixLubContactDrag : public Fix {
   Origin origin;
   int nlevels_respa;
   double unit_critical_dt;   // smallest stable timestep of the group's drag, times eta * scale
-  double power_local, power_total;
-  bool power_summed;
+  double eta_scaled;         // eta * scale of the last step
+  double power_total;        // the scalar ...
+  bigint power_step;         // ... of this step (-1: not summed since the last step)
   int nmax;
   double **drag;             // per atom: force and torque of the drag
   double **pair_eta;         // pair lubcontact's eta, when the viscosity is its

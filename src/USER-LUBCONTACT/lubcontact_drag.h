@@ -7,6 +7,7 @@
    LAMMPS describes the box as the upper-triangular matrix H (h[] in Voigt
    order xx yy zz yz xz xy) and its rate of change Hdot (h_rate[]), so
    G = Hdot H^-1, also upper triangular.  Equations: docs/fix_lubcontact_drag.rst.
+   The 3-vectors are the pair kernels' Vec3.
 ------------------------------------------------------------------------- */
 
 #ifndef LUBCONTACT_DRAG_H
@@ -17,9 +18,9 @@
 namespace LubContact {
 
 struct ImposedFlow {
-  double grad[3][3];    // G[a][b] = du_a/dx_b
-  double x0[3];         // a point of the flow ...
-  double u0[3];         // ... and its velocity there
+  Vec3 grad[3];    // rows of G: grad[a] = (du_a/dx, du_a/dy, du_a/dz)
+  Vec3 x0;         // a point of the flow ...
+  Vec3 u0;         // ... and its velocity there
 };
 
 // Index of an upper-triangular 3x3 matrix entry in LAMMPS's Voigt order.
@@ -31,36 +32,31 @@ inline int voigt_index(int a, int b)
 
 // The flow of a box whose matrix has the inverse h_inv and changes at the
 // rates h_rate, and whose velocity at the point x0 is u0.
-inline ImposedFlow box_flow(const double h_inv[6], const double h_rate[6], const double x0[3],
-                            const double u0[3])
+inline ImposedFlow box_flow(const double h_inv[6], const double h_rate[6], const Vec3 &x0,
+                            const Vec3 &u0)
 {
-  ImposedFlow flow;
-  for (int a = 0; a < 3; a++) {
-    flow.x0[a] = x0[a];
-    flow.u0[a] = u0[a];
+  double g[3][3];
+  for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
-      double g = 0.0;
-      for (int c = a; c <= b; c++) g += h_rate[voigt_index(a, c)] * h_inv[voigt_index(c, b)];
-      flow.grad[a][b] = g;    // (no terms below the diagonal)
+      g[a][b] = 0.0;    // (no terms below the diagonal)
+      for (int c = a; c <= b; c++) g[a][b] += h_rate[voigt_index(a, c)] * h_inv[voigt_index(c, b)];
     }
-  }
-  return flow;
+  return {{{g[0][0], g[0][1], g[0][2]}, {g[1][0], g[1][1], g[1][2]}, {g[2][0], g[2][1], g[2][2]}},
+          x0,
+          u0};
 }
 
-inline void flow_velocity(const ImposedFlow &flow, const double x[3], double u[3])
+inline Vec3 flow_velocity(const ImposedFlow &flow, const Vec3 &x)
 {
-  const double dx[3] = {x[0] - flow.x0[0], x[1] - flow.x0[1], x[2] - flow.x0[2]};
-  for (int a = 0; a < 3; a++)
-    u[a] = flow.u0[a] + flow.grad[a][0] * dx[0] + flow.grad[a][1] * dx[1] + flow.grad[a][2] * dx[2];
+  const Vec3 dx = x - flow.x0;
+  return flow.u0 + Vec3{dot(flow.grad[0], dx), dot(flow.grad[1], dx), dot(flow.grad[2], dx)};
 }
 
 // Half the vorticity: the spin of a torque-free sphere in the flow.
-inline void flow_spin(const ImposedFlow &flow, double spin[3])
+inline Vec3 flow_spin(const ImposedFlow &flow)
 {
-  const double(&g)[3][3] = flow.grad;
-  spin[0] = 0.5 * (g[2][1] - g[1][2]);
-  spin[1] = 0.5 * (g[0][2] - g[2][0]);
-  spin[2] = 0.5 * (g[1][0] - g[0][1]);
+  const Vec3 *g = flow.grad;
+  return {0.5 * (g[2].y - g[1].z), 0.5 * (g[0].z - g[2].x), 0.5 * (g[1].x - g[0].y)};
 }
 
 // Stokes resistances of a sphere of radius a in a fluid of viscosity eta.
@@ -75,27 +71,26 @@ inline double rotational_drag_coefficient(double eta, double a)
 }
 
 struct SphereDrag {
-  double force[3], torque[3];
-  double power;    // rate of work the drag takes out of the sphere's motion (>= 0)
+  Vec3 force, torque;
 };
 
 // Drag on a sphere moving with v and spinning with w where the flow moves
 // with u and spins with spin; no torque unless rotation.
-inline SphereDrag stokes_drag(double eta, double a, const double v[3], const double w[3],
-                              const double u[3], const double spin[3], bool rotation)
+inline SphereDrag stokes_drag(double eta, double a, const Vec3 &v, const Vec3 &w, const Vec3 &u,
+                              const Vec3 &spin, bool rotation)
 {
-  SphereDrag d;
-  const double ct = translational_drag_coefficient(eta, a);
   const double cr = rotation ? rotational_drag_coefficient(eta, a) : 0.0;
-  d.power = 0.0;
-  for (int k = 0; k < 3; k++) {
-    const double dv = v[k] - u[k];
-    const double dw = w[k] - spin[k];
-    d.force[k] = -ct * dv;
-    d.torque[k] = -cr * dw;
-    d.power += ct * dv * dv + cr * dw * dw;
-  }
-  return d;
+  return {-translational_drag_coefficient(eta, a) * (v - u), -cr * (w - spin)};
+}
+
+// The rate of work a drag takes out of the sphere's motion relative to the
+// flow (>= 0), from the drag itself: with F = -c_t (v - u),
+// -F.(v - u) = |F|^2 / c_t, and likewise for the torque.
+inline double drag_power(double eta, double a, const SphereDrag &d)
+{
+  if (a <= 0.0 || eta <= 0.0) return 0.0;    // no drag on a point
+  return dot(d.force, d.force) / translational_drag_coefficient(eta, a) +
+      dot(d.torque, d.torque) / rotational_drag_coefficient(eta, a);
 }
 
 }    // namespace LubContact

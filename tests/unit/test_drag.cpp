@@ -23,8 +23,19 @@ void box_inverse(const double h[6], double h_inv[6])
   h_inv[5] = -h[5] / (h[0] * h[1]);
 }
 
-const double ORIGIN[3] = {0.0, 0.0, 0.0};
-const double AT_REST[3] = {0.0, 0.0, 0.0};
+const Vec3 ORIGIN{0.0, 0.0, 0.0};
+const Vec3 AT_REST{0.0, 0.0, 0.0};
+
+double component(const Vec3 &a, int k)
+{
+  return k == 0 ? a.x : (k == 1 ? a.y : a.z);
+}
+
+// G[a][b] of a flow
+double gradient(const ImposedFlow &flow, int a, int b)
+{
+  return component(flow.grad[a], b);
+}
 
 }    // namespace
 
@@ -39,18 +50,15 @@ TEST(BoxFlow, SimpleShearOfATiltedBox)
   const ImposedFlow flow = box_flow(h_inv, h_rate, ORIGIN, AT_REST);
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++)
-      EXPECT_NEAR(flow.grad[a][b], (a == 0 && b == 1) ? gdot : 0.0, 1e-15) << a << b;
-  const double x[3] = {4.0, 3.0, -1.0};
-  double u[3];
-  flow_velocity(flow, x, u);
-  EXPECT_NEAR(u[0], gdot * 3.0, 1e-15);
-  EXPECT_EQ(u[1], 0.0);
-  EXPECT_EQ(u[2], 0.0);
-  double spin[3];
-  flow_spin(flow, spin);
-  EXPECT_EQ(spin[0], 0.0);
-  EXPECT_EQ(spin[1], 0.0);
-  EXPECT_NEAR(spin[2], -0.5 * gdot, 1e-15);
+      EXPECT_NEAR(gradient(flow, a, b), (a == 0 && b == 1) ? gdot : 0.0, 1e-15) << a << b;
+  const Vec3 u = flow_velocity(flow, Vec3{4.0, 3.0, -1.0});
+  EXPECT_NEAR(u.x, gdot * 3.0, 1e-15);
+  EXPECT_EQ(u.y, 0.0);
+  EXPECT_EQ(u.z, 0.0);
+  const Vec3 spin = flow_spin(flow);
+  EXPECT_EQ(spin.x, 0.0);
+  EXPECT_EQ(spin.y, 0.0);
+  EXPECT_NEAR(spin.z, -0.5 * gdot, 1e-15);
 }
 
 TEST(BoxFlow, EveryShearPlaneAndSign)
@@ -72,12 +80,11 @@ TEST(BoxFlow, EveryShearPlaneAndSign)
       const ImposedFlow flow = box_flow(h_inv, h_rate, ORIGIN, AT_REST);
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++)
-          EXPECT_NEAR(flow.grad[a][b], (a == c.a && b == c.b) ? gdot : 0.0, 1e-15)
+          EXPECT_NEAR(gradient(flow, a, b), (a == c.a && b == c.b) ? gdot : 0.0, 1e-15)
               << "tilt " << c.voigt << " entry " << a << b;
-      double spin[3];
-      flow_spin(flow, spin);
+      const Vec3 spin = flow_spin(flow);
       for (int k = 0; k < 3; k++)
-        EXPECT_NEAR(spin[k], (k == c.spin_k) ? c.spin_sign * 0.5 * gdot : 0.0, 1e-15);
+        EXPECT_NEAR(component(spin, k), (k == c.spin_k) ? c.spin_sign * 0.5 * gdot : 0.0, 1e-15);
     }
 }
 
@@ -89,15 +96,13 @@ TEST(BoxFlow, UniformExtensionAboutAPoint)
   box_inverse(h, h_inv);
   const double e[3] = {0.1, -0.05, -0.05};
   const double h_rate[6] = {e[0] * h[0], e[1] * h[1], e[2] * h[2], 0.0, 0.0, 0.0};
-  const double x0[3] = {1.0, 2.0, 3.0}, u0[3] = {0.5, 0.0, -0.25};
+  const Vec3 x0{1.0, 2.0, 3.0}, u0{0.5, 0.0, -0.25}, x{3.0, -1.0, 4.0};
   const ImposedFlow flow = box_flow(h_inv, h_rate, x0, u0);
-  const double x[3] = {3.0, -1.0, 4.0};
-  double u[3], spin[3];
-  flow_velocity(flow, x, u);
-  flow_spin(flow, spin);
+  const Vec3 u = flow_velocity(flow, x), spin = flow_spin(flow);
   for (int k = 0; k < 3; k++) {
-    EXPECT_NEAR(u[k], e[k] * (x[k] - x0[k]) + u0[k], 1e-15);
-    EXPECT_EQ(spin[k], 0.0);
+    EXPECT_NEAR(component(u, k), e[k] * (component(x, k) - component(x0, k)) + component(u0, k),
+                1e-15);
+    EXPECT_EQ(component(spin, k), 0.0);
   }
 }
 
@@ -109,53 +114,52 @@ TEST(BoxFlow, ImagesDifferByTheRateOfTheBoxVectors)
   box_inverse(h, h_inv);
   const double h_rate[6] = {0.01, 0.02, -0.03, 0.4, -0.5, 0.6};
   const ImposedFlow flow = box_flow(h_inv, h_rate, ORIGIN, AT_REST);
-  const double x[3] = {1.0, 2.0, 3.0};
+  const Vec3 x{1.0, 2.0, 3.0};
   // box vectors b (columns of H) and their rates
-  const double b[3][3] = {{h[0], 0, 0}, {h[5], h[1], 0}, {h[4], h[3], h[2]}};
-  const double bdot[3][3] = {
+  const Vec3 b[3] = {{h[0], 0, 0}, {h[5], h[1], 0}, {h[4], h[3], h[2]}};
+  const Vec3 bdot[3] = {
       {h_rate[0], 0, 0}, {h_rate[5], h_rate[1], 0}, {h_rate[4], h_rate[3], h_rate[2]}};
-  double u[3];
-  flow_velocity(flow, x, u);
+  const Vec3 u = flow_velocity(flow, x);
   for (int v = 0; v < 3; v++) {
-    const double image[3] = {x[0] + b[v][0], x[1] + b[v][1], x[2] + b[v][2]};
-    double u_image[3];
-    flow_velocity(flow, image, u_image);
-    for (int k = 0; k < 3; k++) EXPECT_NEAR(u_image[k] - u[k], bdot[v][k], 1e-14) << v << k;
+    const Vec3 difference = flow_velocity(flow, x + b[v]) - u;
+    for (int k = 0; k < 3; k++)
+      EXPECT_NEAR(component(difference, k), component(bdot[v], k), 1e-14) << v << k;
   }
 }
 
 TEST(StokesDrag, ForceTorqueAndPower)
 {
   const double eta = 0.1, a = 0.7;
-  const double v[3] = {1.0, -2.0, 0.5}, w[3] = {0.3, 0.0, -1.0};
-  const double u[3] = {0.5, 0.0, 0.0}, spin[3] = {0.0, 0.0, -0.25};
+  const Vec3 v{1.0, -2.0, 0.5}, w{0.3, 0.0, -1.0}, u{0.5, 0.0, 0.0}, spin{0.0, 0.0, -0.25};
   const SphereDrag d = stokes_drag(eta, a, v, w, u, spin, true);
   const double ct = 6.0 * M_PI * eta * a, cr = 8.0 * M_PI * eta * a * a * a;
   double power = 0.0;
   for (int k = 0; k < 3; k++) {
-    EXPECT_NEAR(d.force[k], -ct * (v[k] - u[k]), 1e-15);
-    EXPECT_NEAR(d.torque[k], -cr * (w[k] - spin[k]), 1e-15);
-    power -= d.force[k] * (v[k] - u[k]) + d.torque[k] * (w[k] - spin[k]);
+    const double dv = component(v, k) - component(u, k);
+    const double dw = component(w, k) - component(spin, k);
+    EXPECT_NEAR(component(d.force, k), -ct * dv, 1e-15);
+    EXPECT_NEAR(component(d.torque, k), -cr * dw, 1e-15);
+    power -= component(d.force, k) * dv + component(d.torque, k) * dw;
   }
-  EXPECT_NEAR(d.power, power, 1e-14);
-  EXPECT_GT(d.power, 0.0);
+  EXPECT_NEAR(drag_power(eta, a, d), power, 1e-14);
+  EXPECT_GT(power, 0.0);
 
   const SphereDrag no_rotation = stokes_drag(eta, a, v, w, u, spin, false);
   for (int k = 0; k < 3; k++) {
-    EXPECT_EQ(no_rotation.force[k], d.force[k]);
-    EXPECT_EQ(no_rotation.torque[k], 0.0);
+    EXPECT_EQ(component(no_rotation.force, k), component(d.force, k));
+    EXPECT_EQ(component(no_rotation.torque, k), 0.0);
   }
 }
 
 TEST(StokesDrag, NothingOnASphereThatMovesWithTheFlow)
 {
-  const double v[3] = {0.4, -0.1, 0.2}, w[3] = {0.0, 0.1, -0.3};
+  const Vec3 v{0.4, -0.1, 0.2}, w{0.0, 0.1, -0.3};
   const SphereDrag d = stokes_drag(0.1, 0.5, v, w, v, w, true);
   for (int k = 0; k < 3; k++) {
-    EXPECT_EQ(d.force[k], 0.0);
-    EXPECT_EQ(d.torque[k], 0.0);
+    EXPECT_EQ(component(d.force, k), 0.0);
+    EXPECT_EQ(component(d.torque, k), 0.0);
   }
-  EXPECT_EQ(d.power, 0.0);
+  EXPECT_EQ(drag_power(0.1, 0.5, d), 0.0);
 }
 
 TEST(StokesDrag, ExplicitDecayIsStableBelowTheCriticalTimestep)

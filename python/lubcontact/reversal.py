@@ -45,15 +45,24 @@ from . import analysis
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DECK_DIR = os.path.join(REPO, "examples", "reversal")
 
+# The rate after reversal (examples/reversal/in.reversal): ramp, the rate
+# following the strain s since reversal as gdot clamp(s/ramp_strain,
+# ramp_floor, 1); ramp_stiffness, k_n and k_t scaled with it; post_rate, the
+# rate of the whole reversed phase over gdot.
+RAMP_OFF = dict(ramp=False, ramp_strain=0.01, ramp_floor=0.001, ramp_stiffness=False, post_rate=1.0)
+DECK_SWITCHES = ("ramp", "ramp_stiffness")    # yes/no in the deck
+
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
 SCALES = {
     # quick: the settings bench/run accuracy found free (dt 1e-3, k_n 2e4, h_max 0.05, full
     # lubrication), the budget spent on a low St (0.03, 0.015), which decides the transient
     "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
-                  rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6),
+                  rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
+                  **RAMP_OFF),
     "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
-                  rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8),
+                  rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8,
+                  **RAMP_OFF),
 }
 
 # The sweeps of Figs. 2 and 3: one ensemble per case (parameter set of
@@ -119,8 +128,10 @@ def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
             "-var", "seed", str(seed), "-var", "gdot", str(rate), "-var", "out", out,
             "-var", "pdf_prefix", os.path.join(outdir, f"pdf_r{seed}")]
     for key in ("N", "phi", "dt", "pre_strain", "rest_strain", "post_strain", "npoints",
-                "per_decade"):
+                "per_decade", "ramp_strain", "ramp_floor", "post_rate"):
         args += ["-var", key, str(settings[key])]
+    for key in DECK_SWITCHES:
+        args += ["-var", key, "yes" if settings[key] else "no"]
     if image_prefix:
         args += ["-var", "images", "yes", "-var", "image_prefix", image_prefix]
     args += list(extra)
@@ -182,14 +193,31 @@ def average_cases(cases, tables, outdir):
     return means
 
 
+def reversed_rate(settings, strain):
+    """Shear rate over gdot of the interval after reversal that starts at strain
+    (in.reversal's rate_from)."""
+    if not settings["ramp"]:
+        return settings["post_rate"]
+    return settings["post_rate"] * min(1.0, max(settings["ramp_floor"],
+                                                 strain / settings["ramp_strain"]))
+
+
 def protocol_steps(settings, rate):
     """Timesteps of one realisation of in.reversal at a rate, as the deck rounds them."""
     per = rate * settings["dt"]
     n = settings["npoints"]
     pre = n * round(settings["pre_strain"] / (per * n))
     rest = n * round(settings["rest_strain"] / (per * n))
-    log_part = round(0.1 / per)        # the log-spaced points run up to strain 0.1
-    post = log_part + n * round((settings["post_strain"] - 0.1) / (per * n))
+    # the log-spaced points run up to strain 0.1, each interval at its own rate
+    strain, log_part = 0.0, 0
+    for k in range(4 * settings["per_decade"] + 1):
+        f = reversed_rate(settings, strain)
+        steps = round((1e-5 * 10 ** (k / settings["per_decade"]) - strain) / (per * f))
+        if steps > 0:
+            log_part += steps
+            strain += steps * per * f
+    f = settings["post_rate"]
+    post = log_part + n * round((settings["post_strain"] - 0.1) / (per * f * n))
     return pre + rest + post
 
 
@@ -758,6 +786,10 @@ def apply_overrides(settings, overrides):
     for key, value in overrides:
         if key == "rates":
             settings[key] = tuple(float(v) for v in value.split(","))
+        elif key in settings and isinstance(settings[key], bool):
+            if value not in ("yes", "no"):
+                raise SystemExit(f"reversal: --override {key} takes yes or no, not {value}")
+            settings[key] = value == "yes"
         elif key in settings:
             settings[key] = type(settings[key])(value)
         else:
@@ -776,6 +808,10 @@ def main(argv=None):
                         help="what to run (default 1)")
     parser.add_argument("--sweep", choices=sorted(SWEEP_ALIASES), default=None,
                         help="the same as --figure 2a (hmin), 2b (mu), 2c (repulsion), 3 (stabilised)")
+    parser.add_argument("--ramp", choices=("yes", "no"), default=None,
+                        help="the rate after reversal follows the strain (default: the "
+                             "scale's; ramp_strain, ramp_floor, ramp_stiffness and post_rate "
+                             "go through --override)")
     parser.add_argument("--realisations", type=int, default=None,
                         help="realisations per rate or case (default: the scale's)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -802,6 +838,8 @@ def main(argv=None):
     settings = dict(SCALES[args.scale])
     if args.realisations:
         settings["realisations"] = args.realisations
+    if args.ramp:
+        settings["ramp"] = args.ramp == "yes"
     extra = apply_overrides(settings, args.override)
     os.makedirs(args.out, exist_ok=True)
     if args.cost:

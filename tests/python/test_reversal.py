@@ -1,6 +1,7 @@
 """Shear-reversal analysis on synthetic data, and a tiny end-to-end protocol run."""
 
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -183,6 +184,19 @@ def test_protocol_steps_as_the_deck_rounds_them():
     assert reversal.protocol_steps(small_settings(), 0.01) == 30000 + 5000 + 10000 + 20000
     # half the rate, twice the steps
     assert reversal.protocol_steps(small_settings(), 0.005) == 2 * 65000
+
+
+def test_protocol_steps_with_the_rate_ramp():
+    # one log interval per decade, ramp to strain 1e-2 from a floor of 1e-3: the
+    # intervals from 0, 1e-5, 1e-4, 1e-3 and 1e-2 run at 1e-3, 1e-3, 1e-2, 0.1 and 1 x gdot
+    settings = dict(small_settings(), per_decade=1, ramp=True, ramp_strain=0.01, ramp_floor=0.001)
+    assert [reversal.reversed_rate(settings, s) for s in (0.0, 1e-5, 1e-4, 1e-3, 1e-2, 0.05)] == \
+        pytest.approx([1e-3, 1e-3, 1e-2, 0.1, 1.0, 1.0])
+    log_part = 1000 + 4 * 9000
+    assert reversal.protocol_steps(settings, 0.01) == 30000 + 5000 + log_part + 20000
+    # a uniform rate a tenth as high: ten times the steps after reversal
+    uniform = dict(small_settings(), per_decade=1, post_rate=0.1)
+    assert reversal.protocol_steps(uniform, 0.01) == 30000 + 5000 + 10 * (10000 + 20000)
 
 
 def test_core_hours_from_a_cost_per_step():
@@ -375,6 +389,35 @@ def test_tiny_protocol_run_goes_through_every_phase(tmp_path):
         assert np.sum(pdf) * (centres[1] - centres[0]) == pytest.approx(1.0, rel=1e-6)
         # the dump-image snapshot of the same moment
         assert (tmp_path / f"img_{label}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_ramped_protocol_follows_the_strain_and_the_step_estimate(tmp_path):
+    """With ramp yes the deck's rate after reversal is clamp(s/ramp_strain, floor, 1)
+    of the interval's starting strain, and it runs the steps protocol_steps() says."""
+    settings = dict(small_settings(), N=120, per_decade=2, ramp=True, ramp_strain=0.01,
+                    ramp_floor=0.01, ramp_stiffness=True, realisations=1)
+    out = tmp_path / "r.dat"
+    log = tmp_path / "log"
+    args = [launcher(), "-in", "in.reversal", "-log", str(log), "-screen", "none",
+            "-var", "gdot", "0.01", "-var", "out", str(out), "-var", "pdf_prefix", str(tmp_path / "pdf")]
+    for key in ("N", "pre_strain", "rest_strain", "post_strain", "npoints", "per_decade",
+                "ramp_strain", "ramp_floor", "post_rate"):
+        args += ["-var", key, str(settings[key])]
+    args += ["-var", "ramp", "yes", "-var", "ramp_stiffness", "yes"]
+    subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(), check=True)
+    table = analysis.read_table(str(out))
+    rev = table["phase"] == 3
+    assert np.all(table["rate"][~rev] == 1.0)
+    strain = table["strain"][rev]
+    starts = np.concatenate([[0.0], strain[:-1]])
+    expected = [reversal.reversed_rate(settings, s) for s in starts]
+    np.testing.assert_allclose(table["rate"][rev], expected, rtol=1e-4)
+    assert table["rate"][rev][0] == 0.01 and table["rate"][rev][-1] == 1.0
+    # every run's steps, less those of the packing (in.packing's own runs)
+    steps = sum(int(n) for n in re.findall(r"for (\d+) steps with", log.read_text()))
+    with open(os.path.join(EXAMPLES, "packing", "in.packing")) as f:
+        packing = sum(int(n) for n in re.findall(r"^run\s+(\d+)", f.read(), re.M))
+    assert steps - packing == reversal.protocol_steps(settings, 0.01)
 
 
 def test_run_cases_reuse_reads_earlier_output(tmp_path):

@@ -5,7 +5,8 @@
 
 Each DIR holds realisations r<seed>.dat (the driver's gdot_<rate>/ folders);
 realisations of the same seed start from the same packing. At every output
-point after reversal with strain in [1e-5, 1], for the quantities of
+point of the reference after reversal with strain in [1e-5, 1] (the
+variants interpolated there in log strain), for the quantities of
 QUANTITIES (stresses over the realisation's own steady shear stress or
 pressure, coordination numbers as they are), it gives each variant's ensemble
 mean against the reference's: the difference in units of the reference's
@@ -41,24 +42,32 @@ def load(directory):
 
 
 def after_reversal(table):
-    """Strain after reversal and {column: normalised values} in the compared window."""
+    """Strain after reversal and {column: normalised values}."""
     rev = analysis.reversed_phase(table)
-    keep = (rev["strain"] >= STRAINS[0] * (1 - 1e-3)) & (rev["strain"] <= STRAINS[1] * (1 + 1e-3))
     out = {}
     for column, norm, _ in QUANTITIES:
         scale = analysis.steady_mean(table, norm) if norm else 1.0
-        out[column] = rev[column][keep] / scale
-    return rev["strain"][keep], out
+        out[column] = rev[column] / scale
+    return rev["strain"], out
 
 
-def ensemble(tables):
-    """Strain and {column: (mean, standard error, per-seed values {seed: array})}."""
+def ensemble(tables, strain=None):
+    """Strain and {column: (mean, standard error, per-seed values {seed: array})}.
+
+    strain: the points to give them at (interpolated in log strain; another run's
+    output points differ by the rounding of its steps); by default the first
+    seed's points in the compared window."""
     seeds = sorted(tables)
     per_seed = {s: after_reversal(tables[s]) for s in seeds}
-    strain = per_seed[seeds[0]][0]
+    if strain is None:
+        first = per_seed[seeds[0]][0]
+        strain = first[(first >= STRAINS[0] * (1 - 1e-3)) & (first <= STRAINS[1] * (1 + 1e-3))]
     for s in seeds:
-        if len(per_seed[s][0]) != len(strain) or not np.allclose(per_seed[s][0], strain, rtol=1e-3):
-            raise ValueError(f"seed {s} has other output points than seed {seeds[0]}")
+        own = per_seed[s][0]
+        if strain[0] < own[0] * (1 - 0.5) or strain[-1] > own[-1] * (1 + 1e-3):
+            raise ValueError(f"seed {s}'s output does not span strains {strain[0]:g} to {strain[-1]:g}")
+        per_seed[s] = (strain, {c: np.interp(np.log(strain), np.log(own), v)
+                                for c, v in per_seed[s][1].items()})
     out = {}
     for column, _, _ in QUANTITIES:
         values = {s: per_seed[s][1][column] for s in seeds}
@@ -73,8 +82,8 @@ def compare(reference, variant):
     in units of the reference's standard error (z_ref), and paired (z_paired)."""
     strain, ref = reference
     strain_v, var = variant
-    if len(strain) != len(strain_v) or not np.allclose(strain, strain_v, rtol=1e-3):
-        raise ValueError("the ensembles have different output points")
+    if len(strain) != len(strain_v) or not np.allclose(strain, strain_v):
+        raise ValueError("the ensembles are given at different points (see ensemble())")
     out = {}
     for column, _, _ in QUANTITIES:
         m_ref, se_ref, v_ref = ref[column]
@@ -152,7 +161,8 @@ def main(argv=None):
         tables = load(directory)
         if not tables:
             raise SystemExit(f"compare: no r<seed>.dat in {directory}")
-        ensembles[label] = ensemble(tables)
+        at = ensembles[args.reference[0]][0] if ensembles else None    # the reference's points
+        ensembles[label] = ensemble(tables, at)
         counts[label] = len(tables)
     ref_label = args.reference[0]
     results = {label: compare(ensembles[ref_label], ensembles[label]) for label, _ in args.variant}

@@ -49,3 +49,16 @@ def test_ensembles_must_share_their_output_points(tmp_path):
     strain, data = ref
     with pytest.raises(ValueError):
         compare.compare(ref, (strain[:-1], data))
+
+
+def test_a_variant_is_interpolated_onto_the_reference_points(tmp_path):
+    d = tmp_path / "var"
+    d.mkdir()
+    write_table(d / "r1.dat", 0.2)
+    write_table(d / "r2.dat", 0.2)
+    strain = np.logspace(-5, 0, 13)    # between the variant's own points
+    at, data = compare.ensemble(compare.load(str(d)), strain)
+    assert np.array_equal(at, strain)
+    np.testing.assert_allclose(data["s"][0], 0.6)
+    with pytest.raises(ValueError):
+        compare.ensemble(compare.load(str(d)), np.logspace(-5, 1, 5))    # beyond its last point

@@ -9,11 +9,15 @@ reversed 0.6, in units of gdot t); from it come
   steady shear   relative viscosity eta_r = sigma_xy / (eta gdot), contact share
                  sigma^c_xy / sigma_xy and Z_c, averaged over the second half
                  of the pre-shear;
-  the transient  height (over the steady sigma_xy) and strain of the sigma^l_xy
-                 peak after reversal, depth and strain of the total-stress minimum.
+  the transient  sigma^l_xy (over the steady sigma_xy) at strain 1e-4 after
+                 reversal and its mean over strains 3e-4 to 1e-2 (the plateau),
+                 depth and strain of the total-stress minimum.
 The sweeps, around the base (dt 1e-3, St 0.1, k_n 2e4, h_max 0.05, full):
   dt     5e-4 .. 3e-3 (up to failure)           reference: the smallest
-  St     0.1, 0.03, 0.01 (gdot = St / 10 here)  reference: the smallest
+  St     0.1, 0.03, 0.01, 0.0015 (gdot = St / 10 here)
+                                                reference: the smallest
+  ramp   St 0.1, 0.03 with the rate after reversal following the strain
+         (in.reversal ramp yes)                 reference: the St sweep's
   kn     2e3 .. 2e5, dt = 1e-3 sqrt(2e4 / k_n) (at most 2e-3), k_t = 2/7 k_n
                                                 reference: the stiffest
   hmax   0.05, 0.1                              reference: 0.1
@@ -21,12 +25,14 @@ The sweeps, around the base (dt 1e-3, St 0.1, k_n 2e4, h_max 0.05, full):
 Errors are relative, per metric (strains compared in log), and each run's
 steady and transient errors are the means of their metrics' errors. Seeds are
 averaged before comparing. Runs go `jobs` at a time; the cost is the wall time
-of one run (one core) per unit of gdot t, rest included.
+of one run (one core) per unit of gdot t, rest included. With --only, the
+other sweeps' rows of the results files are kept.
 Writes bench/results/accuracy.csv, accuracy_runs.csv and accuracy.png.
 """
 
 import argparse
 import concurrent.futures
+import csv
 import math
 import os
 import re
@@ -44,16 +50,19 @@ from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
 PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)
 ETA = 0.1
-BASE = dict(dt=1e-3, St=0.1, kn=2e4, hmax=0.05, level="full")
+BASE = dict(dt=1e-3, St=0.1, kn=2e4, hmax=0.05, level="full", ramp=False)
 
 
 def kn_dt(kn):
     return min(2e-3, 1e-3 * math.sqrt(2e4 / kn))
 
 
+# ramp: the St of runs whose rate after reversal follows the strain (in.reversal
+# ramp yes), against the St sweep's converged uniform run
 SWEEPS = {
     "dt": dict(values=[5e-4, 1e-3, 2e-3, 2.5e-3, 3e-3], reference=5e-4),
-    "St": dict(values=[0.1, 0.03, 0.01], reference=0.01),
+    "St": dict(values=[0.1, 0.03, 0.01, 0.0015], reference=0.0015),
+    "ramp": dict(values=[0.1, 0.03], reference=("St", 0.0015)),
     "kn": dict(values=[2e3, 6e3, 2e4, 6e4, 2e5], reference=2e5),
     "hmax": dict(values=[0.05, 0.1], reference=0.1),
     "level": dict(values=["squeeze", "full"], reference="full"),
@@ -62,14 +71,24 @@ SWEEPS = {
 
 def settings_of(sweep, value):
     s = dict(BASE)
-    s[sweep] = value
+    if sweep == "ramp":
+        s.update(St=value, ramp=True)
+    else:
+        s[sweep] = value
     if sweep == "kn":
         s["dt"] = kn_dt(value)
     return s
 
 
+def reference_settings(sweep):
+    """The settings a sweep's errors are taken against."""
+    ref = SWEEPS[sweep]["reference"]
+    return settings_of(*ref) if isinstance(ref, tuple) else settings_of(sweep, ref)
+
+
 def key_of(s):
-    return f"dt{s['dt']:g}_St{s['St']:g}_kn{s['kn']:g}_hmax{s['hmax']:g}_{s['level']}"
+    return (f"dt{s['dt']:g}_St{s['St']:g}_kn{s['kn']:g}_hmax{s['hmax']:g}_{s['level']}"
+            + ("_ramp" if s["ramp"] else ""))
 
 
 def run_protocol(s, N, seed, workdir):
@@ -92,7 +111,8 @@ def run_protocol(s, N, seed, workdir):
         f.write(deck)
     out = os.path.join(workdir, f"{key}_s{seed}.dat")
     variables = dict(PROTOCOL, N=N, seed=seed, gdot=s["St"] / 10.0, dt=s["dt"], params=params,
-                     set="bench", out=out, pdf_prefix=os.path.join(workdir, f"pdf_{key}_s{seed}"))
+                     set="bench", out=out, pdf_prefix=os.path.join(workdir, f"pdf_{key}_s{seed}"),
+                     ramp="yes" if s["ramp"] else "no")
     args = [lcbench.launcher(), "-in", deck_path, "-log", "none", "-screen", "none", "-nocite"]
     for k, v in variables.items():
         args += ["-var", k, str(v)]
@@ -112,15 +132,21 @@ def run_protocol(s, N, seed, workdir):
 def metrics(table, gdot):
     s_steady = analysis.steady_mean(table, "s")
     rev = analysis.reversed_phase(table)
-    peak_strain, peak_value = analysis.peak(rev["strain"], rev["s_l"], lo=1e-5, hi=0.1)
-    min_strain, min_value = analysis.minimum(rev["strain"], rev["s"], lo=1e-4, hi=1.0)
-    return dict(eta_r=s_steady / (ETA * gdot), contact_share=analysis.steady_mean(table, "s_c") / s_steady,
-                Zc=analysis.steady_mean(table, "Zc"), peak_l=peak_value / s_steady,
-                peak_l_strain=peak_strain, min_s=min_value / s_steady, min_s_strain=min_strain)
+    strain = rev["strain"]
+    plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
+    min_strain, min_value = analysis.minimum(strain, rev["s"], lo=1e-4, hi=1.0)
+    return dict(eta_r=s_steady / (ETA * gdot),
+                contact_share=analysis.steady_mean(table, "s_c") / s_steady,
+                Zc=analysis.steady_mean(table, "Zc"),
+                early_l=analysis.value_at(strain, rev["s_l"], EARLY) / s_steady,
+                plateau_l=float(np.mean(rev["s_l"][plateau])) / s_steady,
+                min_s=min_value / s_steady, min_s_strain=min_strain)
 
 
 STEADY = ("eta_r", "contact_share", "Zc")
-TRANSIENT = ("peak_l", "peak_l_strain", "min_s", "min_s_strain")
+TRANSIENT = ("early_l", "plateau_l", "min_s", "min_s_strain")
+EARLY = 1e-4              # strain after reversal of early_l
+PLATEAU = (3e-4, 1e-2)    # strains after reversal over which plateau_l is averaged
 
 
 def relative_error(metric, value, reference):
@@ -168,6 +194,25 @@ def pareto(rows, which):
     return front
 
 
+def kept_rows(name, replaced, column):
+    """Rows of bench/results/NAME.csv whose column is not among the replaced, as numbers."""
+    path = os.path.join(lcbench.RESULTS, f"{name}.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+    def number(text):
+        try:
+            return int(text)
+        except ValueError:
+            try:
+                return float(text)
+            except ValueError:
+                return text
+    return [{k: number(v) for k, v in r.items()} for r in rows if r[column] not in replaced]
+
+
 def same_columns(rows):
     names = list(dict.fromkeys(k for r in rows for k in r))
     return [{k: r.get(k, float("nan")) for k in names} for r in rows]
@@ -184,12 +229,13 @@ def main(argv=None):
     os.makedirs(workdir, exist_ok=True)
     runs = {}    # key -> settings; shared settings (the base) run once
     for sweep in args.only:
-        for value in SWEEPS[sweep]["values"]:
-            s = settings_of(sweep, value)
+        for s in [settings_of(sweep, v) for v in SWEEPS[sweep]["values"]] + \
+                [reference_settings(sweep)]:
             runs[key_of(s)] = s
     tasks = [(key, seed) for key in runs for seed in args.seeds]
     # most expensive first, so the pool ends evenly
-    tasks.sort(key=lambda t: -1.0 / (runs[t[0]]["dt"] * runs[t[0]]["St"]))
+    tasks.sort(key=lambda t: -1.0 / (runs[t[0]]["dt"] * runs[t[0]]["St"] *
+                                      (10.0 if runs[t[0]]["ramp"] else 1.0)))
     results = {}
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
@@ -216,12 +262,13 @@ def main(argv=None):
                          float(np.median([w for _, w, _ in per_seed])) / total_strain)
     rows = []
     for sweep in args.only:
-        ref = averaged[key_of(settings_of(sweep, SWEEPS[sweep]["reference"]))][0]
+        ref = averaged[key_of(reference_settings(sweep))][0]
         for value in SWEEPS[sweep]["values"]:
             s = settings_of(sweep, value)
             m, cost = averaged[key_of(s)]
             row = dict(sweep=sweep, value=value, dt=s["dt"], St=s["St"], kn=s["kn"],
-                       hmax=s["hmax"], level=s["level"], wall_s_per_strain=cost,
+                       hmax=s["hmax"], level=s["level"], ramp=int(s["ramp"]),
+                       wall_s_per_strain=cost,
                        failed=int(m is None), is_reference=int(value == SWEEPS[sweep]["reference"]))
             if m is not None and ref is not None:
                 errors = {k: relative_error(k, m[k], ref[k]) for k in STEADY + TRANSIENT}
@@ -234,6 +281,10 @@ def main(argv=None):
     note = f"N {args.N}, phi 0.54, seeds {args.seeds}, protocol {PROTOCOL}; base {BASE}"
     # rows of failed runs lack the metric columns: give every row every column
     run_rows, rows = same_columns(run_rows), same_columns(rows)
+    if set(args.only) != set(SWEEPS):    # keep the rows of the sweeps not rerun
+        run_rows = kept_rows("accuracy_runs", {k for k in runs}, "key") + run_rows
+        rows = kept_rows("accuracy", set(args.only), "sweep") + rows
+        run_rows, rows = same_columns(run_rows), same_columns(rows)
     lcbench.write_results("accuracy_runs", run_rows, argv, note)
     lcbench.write_results("accuracy", rows, argv, note)
     plottable = [r for r in rows if not math.isnan(r.get("steady_error", float("nan")))]

@@ -127,15 +127,16 @@ def stability():
 
 def accuracy():
     rows, comments = read("accuracy")
-    return table(["sweep", "value", "dt", "St", "k_n", "h_max", "level", "wall s / strain",
-                  "eta_r", "contact share", "Z_c", "sigma^l peak", "sigma min",
-                  "steady error", "transient error"],
+    return table(["sweep", "value", "dt", "St", "k_n", "h_max", "level", "ramp", "wall s / strain",
+                  "eta_r", "contact share", "Z_c", "sigma^l at 1e-4", "sigma^l plateau",
+                  "sigma min", "steady error", "transient error"],
                  [[r["sweep"], r["value"] + (" (ref.)" if r["is_reference"] == "1" else ""),
                    fmt(r["dt"]), fmt(r["St"]), fmt(r["kn"]), fmt(r["hmax"]), r["level"],
-                   fmt(r["wall_s_per_strain"]),
-                   *(("failed",) * 7 if r["failed"] == "1" else
-                     (fmt(r["eta_r"]), fmt(r["contact_share"]), fmt(r["Zc"]), fmt(r["peak_l"]),
-                      fmt(r["min_s"]), fmt(r["steady_error"]), fmt(r["transient_error"])))]
+                   "yes" if r.get("ramp") == "1" else "no", fmt(r["wall_s_per_strain"]),
+                   *(("failed",) * 8 if r["failed"] == "1" else
+                     (fmt(r["eta_r"]), fmt(r["contact_share"]), fmt(r["Zc"]), fmt(r["early_l"]),
+                      fmt(r["plateau_l"]), fmt(r["min_s"]), fmt(r["steady_error"]),
+                      fmt(r["transient_error"])))]
                   for r in rows]) + [""] + provenance(comments)
 
 

@@ -77,8 +77,30 @@ def test_kn_sweep_keeps_the_contact_timestep_fraction():
 
 def test_every_sweep_contains_its_reference_and_the_base():
     for name, sweep in accuracy.SWEEPS.items():
-        assert sweep["reference"] in sweep["values"], name
-        assert accuracy.BASE[name] in sweep["values"], name
+        if isinstance(sweep["reference"], tuple):    # another sweep's run
+            other, value = sweep["reference"]
+            assert value in accuracy.SWEEPS[other]["values"], name
+            assert accuracy.BASE[other] in sweep["values"], name
+        else:
+            assert sweep["reference"] in sweep["values"], name
+            assert accuracy.BASE[name] in sweep["values"], name
+
+
+def test_ramp_runs_differ_from_uniform_ones_only_by_the_ramp():
+    ramped = accuracy.settings_of("ramp", 0.03)
+    uniform = accuracy.settings_of("St", 0.03)
+    assert ramped["ramp"] and not uniform["ramp"]
+    assert dict(ramped, ramp=False) == uniform
+    assert accuracy.key_of(ramped) != accuracy.key_of(uniform)
+    assert accuracy.reference_settings("ramp") == accuracy.settings_of("St", 0.0015)
+
+
+def test_kept_rows_are_those_of_the_sweeps_not_rerun(tmp_path, monkeypatch):
+    monkeypatch.setattr(accuracy.lcbench, "RESULTS", str(tmp_path))
+    (tmp_path / "accuracy.csv").write_text("# a comment\nsweep,value,failed\ndt,0.001,0\nSt,0.1,0\n"
+                                           "level,full,0\n")
+    kept = accuracy.kept_rows("accuracy", {"St"}, "sweep")
+    assert kept == [dict(sweep="dt", value=0.001, failed=0), dict(sweep="level", value="full", failed=0)]
 
 
 def test_reversal_report_quotes_the_benchmark_for_its_settings(tmp_path):

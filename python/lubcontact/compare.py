@@ -65,7 +65,8 @@ def ensemble(tables, strain=None):
     for s in seeds:
         own = per_seed[s][0]
         if strain[0] < own[0] * (1 - 0.5) or strain[-1] > own[-1] * (1 + 1e-3):
-            raise ValueError(f"seed {s}'s output does not span strains {strain[0]:g} to {strain[-1]:g}")
+            raise ValueError(f"seed {s}'s output does not span strains {strain[0]:g} to "
+                             f"{strain[-1]:g}")
         per_seed[s] = (strain, {c: np.interp(np.log(strain), np.log(own), v)
                                 for c, v in per_seed[s][1].items()})
     out = {}
@@ -112,7 +113,8 @@ def report(reference_label, results, counts):
     for label, comparison in results.items():
         lines += [f"## `{label}` ({counts[label]} realisations)", "",
                   "| quantity | points with z <= 1 | largest z | at strain | reference | variant "
-                  "| paired difference | largest abs. difference |", "|---|---|---|---|---|---|---|---|"]
+                  "| paired difference | largest abs. difference |",
+                  "|---|---|---|---|---|---|---|---|"]
         for column, _, name in QUANTITIES:
             c = comparison[column]
             lines.append(f"| {name} | {c['within']}/{c['points']} | {c['z_ref']:.2f} | "

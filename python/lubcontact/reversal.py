@@ -49,17 +49,19 @@ DECK_DIR = os.path.join(REPO, "examples", "reversal")
 # following the strain s since reversal as gdot clamp(s/ramp_strain,
 # ramp_floor, 1); ramp_stiffness, k_n and k_t scaled with it; post_rate, the
 # rate of the whole reversed phase over gdot.
-RAMP_OFF = dict(ramp=False, ramp_strain=0.01, ramp_floor=0.001, ramp_stiffness=False, post_rate=1.0)
+RAMP_OFF = dict(ramp=False, ramp_strain=0.01, ramp_floor=0.001, ramp_stiffness=False,
+                post_rate=1.0)
 DECK_SWITCHES = ("ramp", "ramp_stiffness")    # yes/no in the deck
 
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
 SCALES = {
     # quick: the settings bench/run accuracy found free (dt 1e-3, k_n 2e4, h_max 0.05, full
-    # lubrication), the budget spent on a low St (0.03, 0.015), which decides the transient
+    # lubrication), the budget spent on a low St (0.03, 0.015), and after reversal the rate
+    # ramp, which gives the Stokes-limit transient for 3 % more steps (performance.md)
     "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
                   rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
-                  **RAMP_OFF),
+                  **dict(RAMP_OFF, ramp=True)),
     "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
                   rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8,
                   **RAMP_OFF),
@@ -290,6 +292,9 @@ def ratio(a, b):
     return a / b
 
 
+SURGE_RISE = 1.2    # a surge's peak over the largest sigma^l before strain 2e-4
+
+
 def measurements(mean, settings):
     """The section-7 shapes as numbers, from the ensemble mean of one rate."""
     s_bar = analysis.steady_mean(mean, "s")
@@ -311,10 +316,11 @@ def measurements(mean, settings):
     m["s_l_at_1e-4"] = analysis.value_at(strain, rev["s_l"], 1e-4)
     # from 2e-4: the paper's surge follows the resumption of the steady value at <= 1e-4
     m["s_l_peak_strain"], m["s_l_peak"] = analysis.peak(strain, rev["s_l"], lo=2e-4, hi=0.1)
-    # a surge is a maximum above every point before the window, not the tail of a decay into it
+    # a surge is a maximum a good way above every point before the window (the paper's
+    # rises by half), not the tail of a decay into it nor a plateau that began earlier
     before = strain < 2e-4
     m["s_l_before_max"] = float(np.max(rev["s_l"][before])) if before.any() else float("nan")
-    m["s_l_surge"] = bool(not before.any() or m["s_l_peak"] > m["s_l_before_max"])
+    m["s_l_surge"] = bool(not before.any() or m["s_l_peak"] > SURGE_RISE * m["s_l_before_max"])
     m["Zhmin_min_strain"], m["Zhmin_min"] = analysis.minimum(strain, rev["Zhmin"], hi=0.5)
     m["P_l_min_strain"], m["P_l_min"] = analysis.minimum(strain, rev["P_l"], lo=1e-5, hi=0.1)
     m["s_min_strain"], m["s_min"] = analysis.minimum(strain, rev["s"], lo=1e-3)
@@ -495,12 +501,15 @@ def benchmark_accuracy(settings, rates, path=ACCURACY_CSV):
         return []
     with open(path) as f:
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    wanted = [("dt", settings["dt"])] + [("St", 10 * r) for r in sorted(rates)] + \
+    st_knob = "ramp" if settings.get("ramp") else "St"
+    wanted = [("dt", settings["dt"])] + [(st_knob, 10 * r) for r in sorted(rates)] + \
         [(k, v) for k, v in BASE_SET.items()]
     out = []
     for knob, value in wanted:
         sweep = [r for r in rows if r["sweep"] == knob]
-        ref = [r for r in sweep if r["is_reference"] == "1"]
+        # the ramped runs are measured against the St sweep's converged run
+        ref = [r for r in rows if r["sweep"] == ("St" if knob == "ramp" else knob)
+               and r["is_reference"] == "1"]
         hit = [r for r in sweep if r["failed"] == "0" and r["value"] not in ("full", "squeeze")
                and abs(float(r["value"]) - value) <= 1e-9 * max(1.0, abs(value))]
         if hit and ref:
@@ -515,9 +524,15 @@ def benchmark_accuracy_text(settings, rates):
         return ""
     return ("Chosen from `bench/run accuracy` (docs/performance.md; N 200, errors relative to "
             "each knob's most resolved run, steady = eta_r, contact share, Z_c; transient = "
-            "sigma^l peak and total-stress minimum after reversal): " + "; ".join(
-                f"{knob} {value:g}: steady {steady:.1%}, transient {transient:.0%} against "
-                f"{knob} {ref:g}" for knob, value, ref, steady, transient in rows) + ".")
+            "sigma^l at strain 1e-4 and its plateau to 1e-2, depth and strain of the "
+            "total-stress minimum after reversal): " + "; ".join(
+                f"{knob_text(knob, value)}: steady {steady:.1%}, transient {transient:.0%} "
+                f"against {'St' if knob == 'ramp' else knob} {ref:g}"
+                for knob, value, ref, steady, transient in rows) + ".")
+
+
+def knob_text(knob, value):
+    return f"St {value:g} with the rate ramp" if knob == "ramp" else f"{knob} {value:g}"
 
 
 def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
@@ -552,10 +567,11 @@ def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), co
     row("reversal: sigma^l at strain 1e-4 ~ steady", f"{m['s_l_at_1e-4'] / m['s_l_steady']:.2f} x steady",
         0.5 <= m["s_l_at_1e-4"] / m["s_l_steady"] <= 2.0)
     row("reversal: sigma^l surges to a peak ~1.5 x steady near 1e-3 (maximum from 2e-4 to 0.1, "
-        "above everything before 2e-4)",
+        f"at least {SURGE_RISE - 1:.0%} above everything before 2e-4)",
         f"{peak_ratio:.2f} x steady at strain {m['s_l_peak_strain']:.2g}"
-        + ("" if m["s_l_surge"] else f" (below the {m['s_l_before_max'] / m['s_l_steady']:.2f} x steady before 2e-4: "
-                                     f"a decay, no surge)"),
+        + ("" if m["s_l_surge"] else
+           f" (against {m['s_l_before_max'] / m['s_l_steady']:.2f} x steady before 2e-4: "
+           f"{'a decay' if m['s_l_peak'] < m['s_l_before_max'] else 'a plateau'}, no surge)"),
         peak_ratio > 1.2 and 2e-4 < m["s_l_peak_strain"] <= 3e-2 and m["s_l_surge"])
     row("reversal: Z_hmin minimum near 1e-2", f"{m['Zhmin_min']:.2f} at strain {m['Zhmin_min_strain']:.2g}",
         3e-3 <= m["Zhmin_min_strain"] <= 0.3)
@@ -591,12 +607,17 @@ def report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), co
     if cost:
         lines += [cost_text(cost), ""]
     if scale == "quick":
+        inertia = (f"after reversal the rate follows the strain, gdot clamp(s/"
+                   f"{settings['ramp_strain']:g}, {settings['ramp_floor']:g}, 1), so the "
+                   f"transient there is that of the Stokes limit (performance.md section 6)"
+                   if settings["ramp"] else
+                   "right after reversal the particles need a strain of order St x 1e-3 to "
+                   "lose the imposed affine velocity, which shows as a lubrication transient "
+                   "before 1e-4")
         lines += [f"What the quick scale costs in accuracy against the paper's protocol: "
                   f"N = {settings['N']} instead of 5000 (noise, finite size), St up to "
-                  f"{10 * max(rates):g} instead of < 1e-2 (inertia: right after reversal the "
-                  f"particles need a strain of order St x 1e-3 to lose the imposed affine "
-                  f"velocity, which shows as a lubrication transient before 1e-4), a rest of "
-                  f"{settings['rest_strain']}/gdot instead of 2/gdot, and "
+                  f"{10 * max(rates):g} instead of < 1e-2 in the pre-shear (inertia; {inertia}), "
+                  f"a rest of {settings['rest_strain']}/gdot instead of 2/gdot, and "
                   f"{settings['realisations']} realisations per rate instead of 20.", ""]
         text = benchmark_accuracy_text(settings, rates)
         if text:

@@ -105,6 +105,9 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     # a sigma^l that only decays from a transient before 2e-4 has no surge
     table["s_l"] = np.r_[0.4 * np.ones(n1), np.zeros(n2), 0.4 + 3.0 * np.exp(-post / 1e-4)]
     assert not reversal.measurements(table, settings=None)["s_l_surge"]
+    # nor one that holds from the start at a plateau it barely exceeds later
+    table["s_l"] = np.r_[0.4 * np.ones(n1), np.zeros(n2), 0.9 + 0.01 * bump]
+    assert not reversal.measurements(table, settings=None)["s_l_surge"]
     assert m["h_steady"] == pytest.approx(0.006)
     assert m["h_end_rest"] == pytest.approx(0.008)
     assert m["s_end_share"] == pytest.approx(0.4 + 0.6 * (1 - np.exp(-6.0)) + 0.5 * bump[-1] - 0.2 * dip[-1])
@@ -175,8 +178,9 @@ def test_repulsion_scales_with_the_rate_between_the_scales():
 
 
 def small_settings():
+    """The quick scale, smaller, with a uniform rate after reversal."""
     return dict(reversal.SCALES["quick"], rates=(0.01, 0.005), dt=0.001, npoints=4,
-                pre_strain=0.3, rest_strain=0.05, post_strain=0.3, realisations=3)
+                pre_strain=0.3, rest_strain=0.05, post_strain=0.3, realisations=3, ramp=False)
 
 
 def test_protocol_steps_as_the_deck_rounds_them():

@@ -12,7 +12,8 @@ steady relative viscosity (pair shear stress / (eta_f gdot), second half of
 the pre-shear), the steady contact share, the sigma^l plateau after reversal
 (mean of sigma^l / steady sigma^l over strains 3e-4 to 1e-2) and the minimum
 of sigma / steady sigma after reversal, with and without the drag, and their
-differences; DIR/drag_check.png overlays the transients.
+differences; DIR/drag_check.png overlays the transients after reversal
+(lubcontact.compare's panels, mean ± standard error).
 """
 
 import argparse
@@ -22,6 +23,7 @@ import sys
 import numpy as np
 
 from . import analysis, reversal
+from . import compare as ensembles
 
 ETA_F = 0.1                 # eta of the parameter set 'base' (potentials/ness_sun.lubcontact)
 PLATEAU = (3e-4, 1e-2)      # strains after reversal over which sigma^l / steady is averaged
@@ -78,41 +80,6 @@ def report_lines(key, n, comparison):
     return lines + [""]
 
 
-def draw(curves, path):
-    """sigma/steady and sigma^l/steady after reversal, mean ± SE, per setting and drag."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for (key, drag), (strain, series) in sorted(curves.items()):
-        for ax, column in zip(axes, ("s", "s_l")):
-            mean, se = series[column]
-            line, = ax.plot(strain, mean, "-" if drag else "--", label=f"{key}, drag {drag}")
-            ax.fill_between(strain, mean - se, mean + se, color=line.get_color(), alpha=0.2)
-    for ax, name in zip(axes, ("sigma / steady", "sigma^l / steady")):
-        ax.set_xscale("log")
-        ax.set_xlabel("strain after reversal")
-        ax.set_ylabel(name)
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-
-
-def normalised_transients(tables):
-    """Strain after reversal and {column: (mean, se)} of column / its steady value."""
-    scaled = []
-    for t in tables:
-        rev = analysis.reversed_phase(t)
-        scaled.append({c: rev[c] / analysis.steady_mean(t, c) for c in ("s", "s_l")})
-    strain = analysis.reversed_phase(tables[0])["strain"]
-    series = {}
-    for c in ("s", "s_l"):
-        stack = np.array([s[c] for s in scaled])
-        series[c] = (stack.mean(axis=0), stack.std(axis=0, ddof=1) / np.sqrt(len(stack)))
-    return strain, series
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True)
@@ -150,8 +117,9 @@ def main(argv=None):
         lines += report_lines(f"{key} (St {10 * rate:g})", len(summaries[0]),
                               compare(summaries[0], summaries[1]))
         for drag in (0, 1):
-            curves[(key, drag)] = normalised_transients(tables[(key, drag)])
-    draw(curves, os.path.join(out, "drag_check.png"))
+            curves[f"{key}, drag {drag}"] = ensembles.ensemble(
+                {seed: t for seed, t in enumerate(tables[(key, drag)], start=1)})
+    ensembles.draw(curves, os.path.join(out, "drag_check.png"))
     path = os.path.join(out, "drag_check.md")
     with open(path, "w") as f:
         f.write("\n".join(lines))

@@ -51,11 +51,11 @@ def main(argv=None):
             drag_us.append(1e6 * drag / args.steps)
             others_us.append(1e6 * t["lubcontact"]["modify"] / args.steps)
         row = dict(N=N, phi=phi, drag_us_per_step=lcbench.median(drag_us),
-                   other_fixes_us_per_step=lcbench.median(others_us),
-                   drag_over_pair=lcbench.median(shares), drag_over_pair_min=min(shares),
-                   drag_over_pair_max=max(shares),
-                   step_with_over_without=lcbench.median(step_ratios),
-                   step_ratio_min=min(step_ratios), step_ratio_max=max(step_ratios))
+                   other_fixes_us_per_step=lcbench.median(others_us))
+        row.update(zip(("drag_over_pair", "drag_over_pair_min", "drag_over_pair_max"),
+                       lcbench.median_range(shares)))
+        row.update(zip(("step_with_over_without", "step_ratio_min", "step_ratio_max"),
+                       lcbench.median_range(step_ratios)))
         rows.append(row)
         lcbench.print_row(row)
     lcbench.write_results("drag_cost", rows, argv, f"medians (and ranges) of {args.repeats} "

@@ -202,6 +202,11 @@ def median(values):
     return statistics.median(values)
 
 
+def median_range(values):
+    """(median, min, max) of repeated measurements."""
+    return median(values), min(values), max(values)
+
+
 def print_row(row):
     """One result row on the screen, as it is measured."""
     print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"

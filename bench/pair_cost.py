@@ -67,8 +67,7 @@ def main(argv=None):
             per_repeat = [l / g for l, g in zip(times["lubcontact"], times["gran"])]
             row["lubcontact_over_gran_min"] = min(per_repeat)
             row["lubcontact_over_gran_max"] = max(per_repeat)
-            stats = (lcbench.median(together), min(together), max(together)) \
-                if together else (float("nan"),) * 3
+            stats = lcbench.median_range(together) if together else (float("nan"),) * 3
             row.update(zip(("together_lubcontact_over_gran", "together_min",
                             "together_max"), stats))
             row["lubpoly_gran_over_lubcontact"] = med["lubpoly+gran"] / med["lubcontact"]

@@ -60,17 +60,17 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
                                  "or v_name");
     } else if (key == "rotation") {
       if (value != "yes" && value != "no")
-        error->all(FLERR, "fix lubcontact/drag: rotation must be yes or no, not {}", value);
+        error->all(FLERR, "{}: rotation must be yes or no, not {}", WHERE, value);
       rotation = (value == "yes");
     } else if (key == "origin") {
       if (value != "lower" && value != "center")
-        error->all(FLERR, "fix lubcontact/drag: origin must be lower or center, not {}", value);
+        error->all(FLERR, "{}: origin must be lower or center, not {}", WHERE, value);
       origin = (value == "lower") ? Origin::Lower : Origin::Center;
     } else {
       error->all(FLERR,
-                 "fix lubcontact/drag: unknown keyword {} (expected eta, scale, rotation or "
+                 "{}: unknown keyword {} (expected eta, scale, rotation or "
                  "origin)",
-                 key);
+                 WHERE, key);
     }
     iarg += 2;
   }
@@ -105,18 +105,19 @@ void FixLubContactDrag::init()
   if (!scale_var.empty()) {
     scale_ivar = input->variable->find(scale_var.c_str());
     if (scale_ivar < 0)
-      error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) does not exist",
-                 scale_var);
+      error->all(FLERR, "{}: variable {} (keyword scale) does not exist",
+                 WHERE, scale_var);
     if (!input->variable->equalstyle(scale_ivar))
-      error->all(FLERR, "fix lubcontact/drag: variable {} (keyword scale) must be equal-style",
-                 scale_var);
+      error->all(FLERR, "{}: variable {} (keyword scale) must be equal-style",
+                 WHERE, scale_var);
   }
   // without remap v an atom that crosses a moving boundary keeps the flow
   // velocity of the side it left, and the drag would pull it back
   if (domain->deform_flag && !domain->deform_vremap)
     error->all(FLERR,
-               "fix lubcontact/drag: fix deform must use 'remap v' (the drag is taken against "
-               "the flow velocity of where each atom is)");
+               "{}: fix deform must use 'remap v' (the drag is taken against "
+               "the flow velocity of where each atom is)",
+               WHERE);
   resolve_eta();
   if (utils::strmatch(update->integrate_style, "^respa"))
     nlevels_respa = ((Respa *) update->integrate)->nlevels;
@@ -135,16 +136,17 @@ void FixLubContactDrag::resolve_eta()
   pair_eta = pair ? (double **) pair->extract("eta", dim) : nullptr;
   if (!pair_eta)
     error->all(FLERR,
-               "fix lubcontact/drag: without the eta keyword the viscosity is pair lubcontact's, "
-               "and there is no pair lubcontact: give 'eta VALUE'");
+               "{}: without the eta keyword the viscosity is pair lubcontact's, "
+               "and there is no pair lubcontact: give 'eta VALUE'",
+               WHERE);
   eta = pair_eta[1][1];
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
       if (pair_eta[i][j] != eta)
         error->all(FLERR,
-                   "fix lubcontact/drag: pair lubcontact's eta differs between type pairs (1 1: "
+                   "{}: pair lubcontact's eta differs between type pairs (1 1: "
                    "{}, {} {}: {}), so it names no one fluid viscosity: give 'eta VALUE'",
-                   eta, i, j, pair_eta[i][j]);
+                   WHERE, eta, i, j, pair_eta[i][j]);
 }
 
 void FixLubContactDrag::setup(int vflag)
@@ -165,10 +167,10 @@ void FixLubContactDrag::setup(int vflag)
   const double limit = unit_critical_dt / (eta * current_scale());
   if (update->dt > ACCURATE_FRACTION * limit && update->dt < limit && comm->me == 0)
     error->warning(FLERR,
-                   "fix lubcontact/drag: the timestep {} is more than a tenth of the drag's "
+                   "{}: the timestep {} is more than a tenth of the drag's "
                    "critical timestep {}, so the drag's decay is integrated inaccurately: "
                    "reduce the timestep",
-                   update->dt, limit);
+                   WHERE, update->dt, limit);
 
   if (utils::strmatch(update->integrate_style, "^verlet")) {
     post_force(vflag);
@@ -193,10 +195,10 @@ void FixLubContactDrag::check_stability(double eta_scaled)
   const double limit = unit_critical_dt / eta_scaled;
   if (update->dt >= limit)
     error->all(FLERR,
-               "fix lubcontact/drag: the timestep {} is above the drag's critical timestep {} "
+               "{}: the timestep {} is above the drag's critical timestep {} "
                "(twice the fastest drag relaxation time), so the integration is unstable: reduce "
                "the timestep below {} or the scale",
-               update->dt, limit, ACCURATE_FRACTION * limit);
+               WHERE, update->dt, limit, ACCURATE_FRACTION * limit);
 }
 
 void FixLubContactDrag::post_force(int /*vflag*/)

@@ -24,19 +24,16 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 
 set(LUBCONTACT_SRC_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/USER-LUBCONTACT)
 file(GLOB LUBCONTACT_SOURCES CONFIGURE_DEPENDS ${LUBCONTACT_SRC_DIR}/*.cpp)
-# The pair loop is also built for AVX2 + FMA and its lane form for AVX-512, on
-# x86-64; the pair style runs the best the CPU has (pair_style lubcontact keyword kernel).
-set(LUBCONTACT_AVX2_SOURCE ${LUBCONTACT_SRC_DIR}/pair_lubcontact_avx2.cpp)
-set(LUBCONTACT_AVX512_SOURCE ${LUBCONTACT_SRC_DIR}/pair_lubcontact_avx512.cpp)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  set(LUBCONTACT_HAVE_AVX2 ON)
-  set_source_files_properties(${LUBCONTACT_AVX2_SOURCE} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  # (GCC 12 warns about the undefined upper lanes inside its own AVX-512 intrinsics)
-  set_source_files_properties(${LUBCONTACT_AVX512_SOURCE} PROPERTIES
-                              COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512dq;-Wno-maybe-uninitialized")
+# The instruction set, chosen here as LAMMPS's accelerator packages choose
+# theirs: the pair style's SIMD loop works on as many pairs at once as the
+# compiler's vectors hold (8 with AVX-512, 4 with AVX, 2 with SSE2 or NEON).
+# native: this machine's (the build then runs on CPUs like it); any other
+# value is passed as -march=VALUE; "default" leaves the compiler's own.
+set(LUBCONTACT_ARCH native CACHE STRING "-march for the package: native, default, or an -march value")
+if(LUBCONTACT_ARCH STREQUAL "default")
+  set(LUBCONTACT_ARCH_FLAGS "")
 else()
-  set(LUBCONTACT_HAVE_AVX2 OFF)
-  list(REMOVE_ITEM LUBCONTACT_SOURCES ${LUBCONTACT_AVX2_SOURCE} ${LUBCONTACT_AVX512_SOURCE})
+  set(LUBCONTACT_ARCH_FLAGS "-march=${LUBCONTACT_ARCH}")
 endif()
 
 add_library(lubcontact SHARED ${LUBCONTACT_SOURCES})
@@ -48,11 +45,8 @@ target_link_libraries(lubcontact PUBLIC ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(lubcontact PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # a square root or logarithm of the pair loop never needs to set errno
 target_compile_options(lubcontact PRIVATE -fno-math-errno)
-if(LUBCONTACT_HAVE_AVX2)
-  target_compile_definitions(lubcontact PRIVATE LUBCONTACT_HAVE_AVX2)
-endif()
-# no MPI C++ bindings (as LAMMPS builds): their inline functions would
-# otherwise also be compiled, for AVX2, into the AVX2 loop's object
+target_compile_options(lubcontact PRIVATE ${LUBCONTACT_ARCH_FLAGS})
+# no MPI C++ bindings, as LAMMPS builds
 target_compile_definitions(lubcontact PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 target_link_libraries(lubcontact PRIVATE Eigen3::Eigen)
 
@@ -62,7 +56,7 @@ target_link_libraries(lmp_lubcontact PRIVATE lubcontact)
 # The Python module finds the library through this file next to it.
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/lubcontact-paths.txt
      CONTENT "library=$<TARGET_FILE:lubcontact>\nlauncher=$<TARGET_FILE:lmp_lubcontact>\n\
-lammps_version=${LAMMPS_VERSION_NUMBER}\nlmp=${LAMMPS_EXECUTABLE}\n")
+lammps_version=${LAMMPS_VERSION_NUMBER}\nlmp=${LAMMPS_EXECUTABLE}\narch=${LUBCONTACT_ARCH}\n")
 
 install(TARGETS lubcontact lmp_lubcontact)
 

@@ -2,13 +2,15 @@
 
     /usr/bin/python3 bench/compare_builds.py BUILD_DIR [BUILD_DIR ...] [--N 1000]
                                              [--phi 0.54] [--repeats 5] [--steps 2000]
-                                             [--kernels auto generic avx2] [--together]
+                                             [--kernels auto generic simd] [--together]
+                                             [--model lubcontact|lubcontact-contact|...]
 
 Each BUILD_DIR is a CMake build folder holding lmp_lubcontact (configure a
 second one from another checkout or with other flags). Their runs of the same
 developed state (steady shear, full model) interleave with runs of
 gran/hooke/history, and the medians of loop and pair time are printed with
-each build's ratio to gran/hooke/history. With --kernels generic avx2 each
+each build's ratio to gran/hooke/history (--model: another of bench/lcbench.py's
+models, e.g. lubcontact-contact for lubrication none). With --kernels generic simd each
 build runs once per value of pair_style lubcontact's kernel keyword (every
 build must know that keyword). For the effect of a change to the pair loop;
 run it on a quiet machine (bench/run is not needed: nothing is written).
@@ -40,6 +42,8 @@ def main(argv=None):
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--kernels", nargs="+", default=[None],
                         help="values of pair_style lubcontact's kernel keyword to run each build with")
+    parser.add_argument("--model", default="lubcontact",
+                        help="the pair model timed (a model of bench/lcbench.py)")
     parser.add_argument("--together", action="store_true",
                         help="run the two builds at the same time, one per core")
     args = parser.parse_args(argv)
@@ -52,9 +56,9 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "state.data")
         lcbench.develop_state(args.N, args.phi, data)
-        lubcontact = lcbench.timing_deck("lubcontact", data, args.steps)
-        decks = {kernel: lubcontact.replace("pair_style lubcontact\n",
-                                            f"pair_style lubcontact kernel {kernel}\n")
+        lubcontact = lcbench.timing_deck(args.model, data, args.steps)
+        decks = {kernel: lubcontact.replace("pair_style lubcontact",
+                                            f"pair_style lubcontact kernel {kernel}")
                  for kernel in args.kernels if kernel}
         decks[None] = lubcontact
         decks["gran"] = lcbench.timing_deck("gran", data, args.steps)

@@ -10,11 +10,8 @@
    What differs, and where it is handled:
    - neighbour list requests (24Mar2022): neighbor->request() plus writing
      requests[i]->history became add_request(this, NeighConst::REQ_HISTORY);
-     NeighRequest's members are no longer public.   -> request_history_list()
-   - forward/reverse communication (24Mar2022): comm->forward_comm_pair(this)
-     etc. became comm->forward_comm(this).   -> forward_comm(), reverse_comm()
-   - Pair::transfer_history gained two int arguments.
-                                              -> LUBCONTACT_TRANSFER_HISTORY_EXTRA
+     NeighRequest's members are no longer public.
+                        -> LUBCONTACT_API_2022 (PairLubContact::init_style)
    - destructors: Pointers::~Pointers() became noexcept(false), so a class
      that is both a LAMMPS style and another polymorphic base must declare
      that base's destructor alike.            -> LUBCONTACT_LAMMPS_DTOR_NOEXCEPT
@@ -27,10 +24,6 @@
 #ifndef LUBCONTACT_COMPAT_H
 #define LUBCONTACT_COMPAT_H
 
-#include "comm.h"
-#include "neigh_request.h"
-#include "neighbor.h"
-#include "pair.h"
 #include "pointers.h"
 
 #include <type_traits>
@@ -39,54 +32,11 @@
 #define LUBCONTACT_LAMMPS_VERSION 99999999
 #endif
 
-// release that introduced add_request() and the overloaded comm functions
+// the release that introduced add_request()
 #define LUBCONTACT_API_2022 (LUBCONTACT_LAMMPS_VERSION >= 20220324)
 
 // noexcept(...) as LAMMPS's own destructors have it
 #define LUBCONTACT_LAMMPS_DTOR_NOEXCEPT \
   noexcept(std::is_nothrow_destructible<LAMMPS_NS::Pointers>::value)
-
-// void transfer_history(double *, double * LUBCONTACT_TRANSFER_HISTORY_EXTRA) override;
-#if LUBCONTACT_API_2022
-#define LUBCONTACT_TRANSFER_HISTORY_EXTRA , int, int
-#else
-#define LUBCONTACT_TRANSFER_HISTORY_EXTRA
-#endif
-
-namespace LubContactCompat {
-
-// A default (half, newton as set) neighbour list for the pair style, with
-// per-pair history kept by fix NEIGH_HISTORY; instance is the pair's instance_me.
-inline void request_history_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair, int instance)
-{
-#if LUBCONTACT_API_2022
-  (void) instance;    // add_request() reads it itself
-  neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_HISTORY);
-#else
-  const int irequest = neighbor->request(pair, instance);
-  neighbor->requests[irequest]->history = 1;
-#endif
-}
-
-// Ghost-atom communication through the pair style's pack/unpack functions.
-inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
-{
-#if LUBCONTACT_API_2022
-  comm->forward_comm(pair);
-#else
-  comm->forward_comm_pair(pair);
-#endif
-}
-
-inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
-{
-#if LUBCONTACT_API_2022
-  comm->reverse_comm(pair);
-#else
-  comm->reverse_comm_pair(pair);
-#endif
-}
-
-}    // namespace LubContactCompat
 
 #endif

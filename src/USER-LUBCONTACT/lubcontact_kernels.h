@@ -2,8 +2,13 @@
    LubContact: pair physics of one sphere pair, as pure functions.
 
    Nothing here knows about neighbour lists, communication or LAMMPS;
-   parameters and per-pair scalars go in, forces come out.  The pair style,
-   its single() and the unit tests all call these same functions.
+   parameters and per-pair numbers go in, forces come out.  pair_forces()
+   at the end is the whole model of one pair; the pair style's one-pair
+   loop, its SIMD loop, single() and the unit tests all call it.  It and
+   the functions it calls are templates on the number type T: double, or a
+   Batch of lubcontact_batch.h (one pair per lane), written in a small
+   vocabulary (select, where, any, sqrt, log_positive, all) so that branches
+   on a pair's gap become selections between lanes.
    Equations: docs/pair_lubcontact.rst (dimensionally consistent forms of
    Ness & Sun's lubrication resistances, Jeffrey & Onishi 1984).
 ------------------------------------------------------------------------- */
@@ -11,17 +16,16 @@
 #ifndef LUBCONTACT_KERNELS_H
 #define LUBCONTACT_KERNELS_H
 
+#include "lubcontact_batch.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 
-/* The functions below are compiled once per instruction set the package
-   builds its pair loop for (pair_lubcontact_avx2.cpp defines this as avx2);
-   the inline namespace gives each build its own symbols, so the linker never
-   hands AVX2 code to the generic loop.  The data types are shared.        */
-#ifndef LUBCONTACT_ISA
-#define LUBCONTACT_ISA generic
+#if defined(__GNUC__)
+#define LUBCONTACT_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LUBCONTACT_ALWAYS_INLINE inline
 #endif
 
 namespace LubContact {
@@ -31,7 +35,41 @@ enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
 
-inline namespace LUBCONTACT_ISA {
+/* ---- the vocabulary, for T = double (lubcontact_batch.h: T = Batch) ---- */
+
+template <class T> inline T all(double s)
+{
+  return T{} + s;
+}
+inline double select(bool m, double a, double b)
+{
+  return m ? a : b;
+}
+inline bool any(bool m)
+{
+  return m;
+}
+inline double sqrt(double a)
+{
+  return std::sqrt(a);
+}
+inline std::uint64_t bits_of(double a)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  return bits;
+}
+inline double double_of(std::uint64_t bits)
+{
+  double a;
+  std::memcpy(&a, &bits, sizeof a);
+  return a;
+}
+// where m, a; elsewhere 0
+template <class T, class M> inline T where(M m, T a)
+{
+  return select(m, a, all<T>(0.0));
+}
 
 /* ---- lubrication resistance series, written from one sphere's side ----
    (the forms of docs/pair_lubcontact.rst; pair_resistance() below is their
@@ -76,8 +114,6 @@ inline double pump_series_kim_karrila(double beta, double xi, double L)
       2.0 * (8.0 + 6.0 * beta + 33.0 * beta * beta) / (125.0 * b1 * b1) * xi * L;
 }
 
-}    // namespace LUBCONTACT_ISA
-
 /* Symmetrised resistances of one pair.  The O(ln) terms differ when written
    from sphere i's or sphere j's side, so each coefficient is the mean of the
    two sides; it is then the same whichever sphere a neighbour list calls i,
@@ -85,11 +121,12 @@ inline double pump_series_kim_karrila(double beta, double xi, double L)
    the one-sided series.
      F_i      = -6 pi eta [ squeeze (dv.n) n + shear (I - nn) dv ]
      T_i,pump = -pi eta pump (I - nn)(w_i - w_j) = -T_j,pump              */
-struct Resistance {
-  double squeeze = 0.0;    // length
-  double shear = 0.0;      // length
-  double pump = 0.0;       // length^3
+template <class T> struct ResistanceOf {
+  T squeeze{};    // length
+  T shear{};      // length
+  T pump{};       // length^3
 };
+using Resistance = ResistanceOf<double>;
 
 /* That mean, multiplied out in the two radii a_1 <= a_2 (s = a_1 + a_2,
    L_k = ln(a_k / h)), is a few h-independent coefficients:
@@ -108,20 +145,12 @@ struct ResistanceCoefficients {
   double pu1 = 0.0, pu1h = 0.0, pu2 = 0.0, pu2h = 0.0;
 };
 
-/* ---- 3-vectors ----
-   The pair loop is written once against this small interface; Vec3 is plain
-   doubles, and lubcontact_vec3_avx2.h gives the same operations on AVX2
-   registers.  V::load and store3 touch exactly three doubles.            */
-struct Vec3 {
-  double x, y, z;
-  static Vec3 load(const double *p) { return {p[0], p[1], p[2]}; }
+/* ---- 3-vectors, of doubles or of batches ---- */
+template <class T> struct Vec3Of {
+  T x, y, z;
+  static Vec3Of load(const double *p) { return {p[0], p[1], p[2]}; }
 };
-
-// The generic forms below take 3-vector types (Vec3, Vec3Avx2), never arrays,
-// which go to their double[3] forms.
-template <class V> using IfVec3 = typename std::enable_if<std::is_class<V>::value, int>::type;
-
-inline namespace LUBCONTACT_ISA {
+using Vec3 = Vec3Of<double>;
 
 inline void store3(double *p, const Vec3 &a)
 {
@@ -129,50 +158,57 @@ inline void store3(double *p, const Vec3 &a)
   p[1] = a.y;
   p[2] = a.z;
 }
-inline Vec3 operator+(const Vec3 &a, const Vec3 &b)
+template <class T> inline Vec3Of<T> operator+(const Vec3Of<T> &a, const Vec3Of<T> &b)
 {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-inline Vec3 operator-(const Vec3 &a, const Vec3 &b)
+template <class T> inline Vec3Of<T> operator-(const Vec3Of<T> &a, const Vec3Of<T> &b)
 {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-inline Vec3 operator*(double s, const Vec3 &a)
+// s: a double, or a T
+template <class S, class T> inline Vec3Of<T> operator*(const S &s, const Vec3Of<T> &a)
 {
   return {s * a.x, s * a.y, s * a.z};
 }
-inline double dot(const Vec3 &a, const Vec3 &b)
+template <class T> inline T dot(const Vec3Of<T> &a, const Vec3Of<T> &b)
 {
   return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T> inline Vec3Of<T> cross(const Vec3Of<T> &a, const Vec3Of<T> &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T, class M> inline Vec3Of<T> where(M m, const Vec3Of<T> &a)
+{
+  return {where(m, a.x), where(m, a.y), where(m, a.z)};
 }
 // no component is infinite or NaN
 inline bool all_finite(const Vec3 &a)
 {
   return std::isfinite(a.x + a.y + a.z);
 }
-inline Vec3 cross(const Vec3 &a, const Vec3 &b)
-{
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
 
 /* Natural logarithm of a positive, normal, finite x, inlined into the pair
    loop (a call to libm costs more than the arithmetic).  x = 2^e m with m in
    [sqrt(1/2), sqrt(2)) taken from the bits, then ln m = 2 atanh(s) with
    s = (m - 1)/(m + 1), |s| < 0.172, summed to s^21: within 4e-16 (relative,
-   or absolute below 1) of std::log, as the unit tests check.              */
-inline double log_positive(double x)
+   or absolute below 1) of std::log, as the unit tests check.  The exponent
+   is kept biased by 1024 and made a double through the mantissa of 2^52,
+   which needs neither an arithmetic shift nor an integer conversion, so the
+   same steps serve a Batch.                                               */
+template <class T> inline T log_positive(T x)
 {
-  std::uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  // e = exponent of x / sqrt(1/2), so that m = x 2^-e lands in [sqrt(1/2), sqrt(2))
-  const std::int64_t e =
-      static_cast<std::int64_t>(bits - UINT64_C(0x3fe6a09e667f3bcd)) >> 52;
-  const std::uint64_t mbits = bits - (static_cast<std::uint64_t>(e) << 52);
-  double m;
-  std::memcpy(&m, &mbits, sizeof m);
-  const double s = (m - 1.0) / (m + 1.0);
-  const double z = s * s;
-  const double series = 2.0 +
+  const auto bits = bits_of(x);
+  const std::uint64_t bias = UINT64_C(1024) << 52;
+  // e + 1024 in the exponent field, e chosen so that m = x 2^-e lies in [sqrt(1/2), sqrt(2))
+  const auto biased = bits - UINT64_C(0x3fe6a09e667f3bcd) + bias;
+  const auto e_field = biased & UINT64_C(0xfff0000000000000);
+  const T m = double_of(bits - e_field + bias);
+  const T e = double_of((biased >> 52) | UINT64_C(0x4330000000000000)) - (4503599627370496.0 + 1024.0);
+  const T s = (m - 1.0) / (m + 1.0);
+  const T z = s * s;
+  const T series = 2.0 +
       z * (2.0 / 3 +
            z * (2.0 / 5 +
                 z * (2.0 / 7 +
@@ -181,7 +217,7 @@ inline double log_positive(double x)
                                z * (2.0 / 13 +
                                     z * (2.0 / 15 +
                                          z * (2.0 / 17 + z * (2.0 / 19 + z * (2.0 / 21))))))))));
-  return static_cast<double>(e) * 0.69314718055994530942 + s * series;
+  return e * 0.69314718055994530942 + s * series;
 }
 
 inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form)
@@ -232,14 +268,15 @@ inline ResistanceCoefficients resistance_coefficients(double ai, double aj, Pump
 
 // The resistances at gap h_eff from the coefficients of the pair's radii
 // (h_inv = 1 / h_eff, which a caller may have from a division it shares).
-inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_eff, double h_inv,
-                                      Lubrication level)
+template <class T>
+inline ResistanceOf<T> evaluate_resistance(const ResistanceCoefficients &c, T h_eff, T h_inv,
+                                           Lubrication level)
 {
-  Resistance r;
+  ResistanceOf<T> r;
   if (level == Lubrication::None) return r;
-  const double h = h_eff;
-  const double l_sum = c.log_p - 2.0 * log_positive(h_eff);    // L_1 + L_2
-  const double l1 = 0.5 * (l_sum + c.l_diff), l2 = 0.5 * (l_sum - c.l_diff);
+  const T h = h_eff;
+  const T l_sum = c.log_p - 2.0 * log_positive(h_eff);    // L_1 + L_2
+  const T l1 = 0.5 * (l_sum + c.l_diff), l2 = 0.5 * (l_sum - c.l_diff);
   r.squeeze = c.sq * h_inv + c.sq1 * l1 + c.sq2 * l2 + c.sqh * h * l_sum;
   if (level == Lubrication::Squeeze) return r;
   r.shear = (c.sh + c.shh * h) * l_sum;
@@ -259,9 +296,7 @@ inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubricatio
   return evaluate_resistance(resistance_coefficients(ai, aj, form), h_eff, level);
 }
 
-/* ---- kinematics and frictional contact ----
-   Each is written once for any 3-vector type V (Vec3, or the AVX2 one),
-   with a double[3] form for single() and the tests.                       */
+/* ---- kinematics and frictional contact ---- */
 
 inline double dot3(const double a[3], const double b[3])
 {
@@ -274,38 +309,39 @@ inline void cross3(const double a[3], const double b[3], double c[3])
 }
 
 /* Tangential relative velocity of the two surfaces at the gap (i relative
-   to j), n the unit vector from j to i:
+   to j), n the unit vector from j to i, wsum = a_i w_i + a_j w_j:
      dv_t = (I - nn)(v_i - v_j) - (a_i w_i + a_j w_j) x n
    A pair rotating rigidly with rate W has dv_t = h W x n, i.e. O(h).       */
-template <class V, IfVec3<V> = 0>
-inline V surface_tangential_velocity(const V &vr, const V &n, const V &wi, const V &wj, double ai,
-                                     double aj)
+template <class T>
+inline Vec3Of<T> surface_tangential_velocity(const Vec3Of<T> &vr, const Vec3Of<T> &n,
+                                             const Vec3Of<T> &wsum)
 {
-  return vr - dot(vr, n) * n - cross(ai * wi + aj * wj, n);
+  return vr - dot(vr, n) * n - cross(wsum, n);
 }
 
 inline void surface_tangential_velocity(const double vr[3], const double n[3],
                                         const double wi[3], const double wj[3], double ai,
                                         double aj, double dvt[3])
 {
-  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n), Vec3::load(wi),
-                                         Vec3::load(wj), ai, aj));
+  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n),
+                                         ai * Vec3::load(wi) + aj * Vec3::load(wj)));
 }
 
 // Keep the history in the current tangent plane without changing its length.
 // The plane turns little per step, so the length-restoring factor
 // sqrt(|u|^2 / (|u|^2 - (u.n)^2)) is nearly always taken from its series
 // (error below 1e-15 when x = (u.n)^2/|u|^2 < 1e-5), saving a sqrt and a
-// division on the common path.
-template <class V, IfVec3<V> = 0> inline void rotate_history_into_plane(V &u, const V &n)
+// division on the common path.  A zero u stays zero; a u along n has
+// nothing in the plane and is left at its projection.
+template <class T> inline void rotate_history_into_plane(Vec3Of<T> &u, const Vec3Of<T> &n)
 {
-  const double before = dot(u, u);
-  if (before == 0.0) return;
-  const double un = dot(u, n);
+  const T before = dot(u, u);
+  const T un = dot(u, n);
   u = u - un * n;
-  const double x = un * un / before;
-  if (x >= 1.0) return;    // u was along n: nothing of it lies in the plane
-  const double scale = (x < 1e-5) ? 1.0 + x * (0.5 + 0.375 * x) : std::sqrt(1.0 / (1.0 - x));
+  const T x = un * un / select(before > 0.0, before, all<T>(1.0));
+  T scale = 1.0 + x * (0.5 + 0.375 * x);
+  const auto exact = x >= 1e-5;
+  if (any(exact)) scale = select(exact, select(x < 1.0, sqrt(1.0 / (1.0 - x)), all<T>(1.0)), scale);
   u = scale * u;
 }
 
@@ -318,18 +354,21 @@ inline void rotate_history_into_plane(double u[3], const double n[3])
 
 /* Tangential spring F_t = -k_t u, capped at mu |F_n|.  When the cap binds
    the pair slides and u is rescaled so that -k_t u equals the capped force.
-   Returns true while sliding.                                              */
-template <class V, IfVec3<V> = 0>
-inline bool tangential_contact_force(double kt, double mu, double fn_mag, V &u, V &ft)
+   Returns where it slides.                                                 */
+template <class T>
+inline auto tangential_contact_force(double kt, double mu, T fn_mag, Vec3Of<T> &u, Vec3Of<T> &ft)
+    -> decltype(fn_mag > fn_mag)
 {
   ft = (-kt) * u;
-  const double ft_sq = dot(ft, ft);
-  const double cap = mu * fn_mag;
-  if (ft_sq <= cap * cap) return false;    // sticking: no sqrt needed
-  const double scale = cap / std::sqrt(ft_sq);
-  ft = scale * ft;
-  u = scale * u;
-  return true;
+  const T ft_sq = dot(ft, ft);
+  const T cap = mu * fn_mag;
+  const auto sliding = ft_sq > cap * cap;
+  if (any(sliding)) {    // (sticking needs no sqrt)
+    const T scale = select(sliding, cap / sqrt(ft_sq), all<T>(1.0));
+    ft = scale * ft;
+    u = scale * u;
+  }
+  return sliding;
 }
 
 inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3],
@@ -343,8 +382,7 @@ inline bool tangential_contact_force(double kt, double mu, double fn_mag, double
 }
 
 // Elastic energy stored in the two springs of one contact.
-template <class V, IfVec3<V> = 0>
-inline double contact_energy(double kn, double kt, double delta, const V &u)
+inline double contact_energy(double kn, double kt, double delta, const Vec3 &u)
 {
   return 0.5 * kn * delta * delta + 0.5 * kt * dot(u, u);
 }
@@ -357,9 +395,9 @@ inline double contact_energy(double kn, double kt, double delta, const double u[
 /* ---- short-range repulsion (Fredrickson-type brush) ---- */
 
 // Magnitude of F_r = k (1/h_eff)^(5/4) n, without pow().
-inline double repulsion_force(double k, double h_eff)
+template <class T> inline T repulsion_force(double k, T h_eff)
 {
-  return k / (h_eff * std::sqrt(std::sqrt(h_eff)));
+  return k / (h_eff * sqrt(sqrt(h_eff)));
 }
 
 /* ---- explicit integration limit ----
@@ -376,7 +414,146 @@ inline double critical_timestep(double mass, double stiffness, double damping)
   return 2.0 / (omega * (std::sqrt(1.0 + zeta * zeta) + zeta));
 }
 
-}    // namespace LUBCONTACT_ISA
+/* ---- one pair, whole ---- */
+
+// The coefficients of a type pair, in the order of pair_coeff and of
+// parameter files; unset type pairs mix those of the pure types.
+struct PairCoefficients {
+  double eta, hmin, hmax, kn, kt, mu, krep;
+};
+
+inline PairCoefficients mix(const PairCoefficients &a, const PairCoefficients &b)
+{
+  // means for lengths, viscosity and friction, geometric means for stiffnesses
+  return {0.5 * (a.eta + b.eta), 0.5 * (a.hmin + b.hmin),  0.5 * (a.hmax + b.hmax),
+          std::sqrt(a.kn * b.kn), std::sqrt(a.kt * b.kt), 0.5 * (a.mu + b.mu),
+          std::sqrt(a.krep * b.krep)};
+}
+
+// What pair_forces() reads of a type pair whose spheres have radii ai, aj.
+struct PairModel {
+  PairCoefficients coeff;
+  double ai = -1.0, aj = -1.0;    // no radius matches before the first set_radii
+  double six_pi_eta, pi_eta, inv_hmin;
+  double overlap_max;    // deepest overlap allowed
+  ResistanceCoefficients resistance;
+};
+
+// The settings of the whole force pass.
+struct PairStep {
+  Lubrication level;
+  PumpForm form;
+  double overlap_limit;    // fraction of the smaller diameter
+  double dt;               // for the history's increment
+  bool update_history;     // false while LAMMPS sets up a run (and in single())
+};
+
+// The model's coefficients (set each pass: fix adapt may change them) ...
+inline void set_coefficients(PairModel &m, const PairCoefficients &c, const PairStep &step)
+{
+  m.coeff = c;
+  m.six_pi_eta = 6.0 * PI * c.eta;
+  m.pi_eta = PI * c.eta;
+  m.inv_hmin = 1.0 / c.hmin;
+  m.overlap_max = step.overlap_limit * 2.0 * (m.ai < m.aj ? m.ai : m.aj);
+  if (m.resistance.form != step.form) m.ai = m.aj = -1.0;    // recomputed at set_radii
+}
+
+// ... and its radii; the resistance coefficients only change with them.
+inline void set_radii(PairModel &m, double ai, double aj, const PairStep &step)
+{
+  if (ai == m.ai && aj == m.aj) return;
+  m.ai = ai;
+  m.aj = aj;
+  m.resistance = resistance_coefficients(ai, aj, step.form);
+  m.overlap_max = step.overlap_limit * 2.0 * (ai < aj ? ai : aj);
+}
+
+// What a pair brings: x_i - x_j and its squared length, v_i - v_j,
+// a_i w_i + a_j w_j, w_i - w_j and the tangential history.
+template <class T> struct PairState {
+  Vec3Of<T> del;
+  T rsq;
+  Vec3Of<T> vr, wsum, dw, history;
+};
+
+// What it gives, as force on i (minus it on j), with its parts.
+template <class T> struct PairResult {
+  using Mask = decltype(T{} < T{});
+  T h;                 // the surface gap (negative when overlapping)
+  Vec3Of<T> n;         // unit vector from j to i
+  T vn;                // dh/dt
+  Vec3Of<T> dvt;       // tangential relative velocity of the surfaces
+  T flub_n;            // squeeze force along n
+  Vec3Of<T> flub_t;    // shear force
+  T fc_n;              // contact normal force along n
+  Vec3Of<T> fc_t;      // contact tangential force
+  T frep;              // repulsion along n
+  Vec3Of<T> force, torque_i, torque_j;
+  Vec3Of<T> history;    // the new tangential history (zero where not touching)
+  Mask contact;         // h < 0
+  Mask too_deep;        // an overlap beyond overlap_max: the run must stop
+};
+
+/* Lubrication (squeeze along n, shear on the surface velocity, pump couple),
+   regularised at h_min; contact (linear springs, Coulomb cap, history kept
+   in the tangent plane); repulsion, regularised like the lubrication.
+   Inlined always: a call would pass its many registers through memory.   */
+template <class T>
+LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const PairModel &m,
+                                                   const PairStep &step)
+{
+  const PairCoefficients &c = m.coeff;
+  PairResult<T> out;
+  const T r = sqrt(p.rsq);
+  const T h = r - (m.ai + m.aj);
+  out.h = h;
+  const auto lubricated = h > c.hmin;    // else (every contact) the resistances at h_min
+  // one division gives 1/r and, where lubricated, 1/h
+  const T inv = 1.0 / select(lubricated, r * h, r);
+  const T rinv = select(lubricated, h * inv, inv);
+  const T h_eff = select(lubricated, h, all<T>(c.hmin));
+  const T h_inv = select(lubricated, r * inv, all<T>(m.inv_hmin));
+  const Vec3Of<T> n = rinv * p.del;
+  out.n = n;
+  out.vn = dot(p.vr, n);
+  out.dvt = surface_tangential_velocity(p.vr, n, p.wsum);
+
+  const ResistanceOf<T> res = evaluate_resistance(m.resistance, h_eff, h_inv, step.level);
+  out.flub_n = (-m.six_pi_eta) * res.squeeze * out.vn;
+  out.flub_t = ((-m.six_pi_eta) * res.shear) * out.dvt;
+
+  out.contact = h < 0.0;
+  out.too_deep = out.contact && (-h > m.overlap_max);
+  const T zero = all<T>(0.0);
+  out.fc_n = zero;
+  out.fc_t = out.history = {zero, zero, zero};
+  if (any(out.contact)) {
+    const T fc_n = c.kn * -h;
+    Vec3Of<T> u = p.history, fc_t;
+    if (step.update_history) {
+      rotate_history_into_plane(u, n);
+      u = u + step.dt * out.dvt;
+    }
+    tangential_contact_force(c.kt, c.mu, fc_n, u, fc_t);
+    out.fc_n = where(out.contact, fc_n);
+    out.fc_t = where(out.contact, fc_t);
+    out.history = where(out.contact, u);
+  }
+  out.frep = (c.krep > 0.0) ? repulsion_force(c.krep, h_eff) : zero;
+
+  const Vec3Of<T> ftan = out.flub_t + out.fc_t;
+  out.force = (out.flub_n + out.fc_n + out.frep) * n + ftan;
+  // torques: lever arm of the tangential forces, plus the pump couple
+  const Vec3Of<T> nxft = cross(n, ftan);
+  Vec3Of<T> pump{zero, zero, zero};
+  if (step.level == Lubrication::Full)
+    pump = ((-m.pi_eta) * res.pump) * (p.dw - dot(p.dw, n) * n);
+  out.torque_i = pump - m.ai * nxft;
+  out.torque_j = (-1.0) * (pump + m.aj * nxft);
+  return out;
+}
+
 }    // namespace LubContact
 
 #endif

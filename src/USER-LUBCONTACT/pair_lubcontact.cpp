@@ -36,6 +36,8 @@ using namespace LAMMPS_NS;
 // largest fraction of the stable timestep estimate that keeps results accurate
 static constexpr double ACCURATE_FRACTION = 0.5;
 using LubContact::dot3;
+using LubContact::Lubrication;
+using LubContact::PumpForm;
 
 namespace {
 // Order of the per-type-pair coefficients, in pair_coeff and in potential files.
@@ -47,6 +49,9 @@ const LubContact::Range coeff_ranges[NCOEFF] = {
     LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
     LubContact::at_least(0.0)};
 const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
+// unset type pairs mix the pure types' values: means for lengths, viscosity
+// and friction, geometric means for stiffnesses
+const bool coeff_geometric_mean[NCOEFF] = {false, false, false, true, true, false, true};
 const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
 const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
 
@@ -65,16 +70,17 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   single_extra = NSINGLE;
   svector = new double[NSINGLE];
 
-  lubrication_level = static_cast<int>(LubContact::Lubrication::Full);
-  pump_form = static_cast<int>(LubContact::PumpForm::Seed);
+  lubrication = Lubrication::Full;
+  pump_form = PumpForm::Seed;
   overlap_limit = 0.1;
   estimate_flag = 1;
-  kernel = KERNEL_AUTO;
-  use_avx2 = use_avx512 = kernel_reported = false;
+  kernel = Kernel::Auto;
+  use_batches = kernel_reported = false;
   last_estimate = last_estimate_dt = -1.0;
   history_checked = false;
+  batches.reset(new BatchQueues());
 
-  eta = hmin = hmax = kn = kt = mu = krep = nullptr;
+  type_coeff = nullptr;
   maxrad_type = nullptr;
   dt = update->dt;
   fix_history = nullptr;
@@ -104,13 +110,7 @@ PairLubContact::~PairLubContact()
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
-    memory->destroy(eta);
-    memory->destroy(hmin);
-    memory->destroy(hmax);
-    memory->destroy(kn);
-    memory->destroy(kt);
-    memory->destroy(mu);
-    memory->destroy(krep);
+    memory->destroy(type_coeff);
     delete[] maxrad_type;
   }
 }
@@ -127,24 +127,11 @@ void PairLubContact::compute(int eflag, int vflag)
       active_observers.push_back(observer);
 
   const int ntypes1 = atom->ntypes + 1;
-  const auto level = static_cast<LubContact::Lubrication>(lubrication_level);
-  type_pairs.resize(ntypes1 * ntypes1);
+  const LubContact::PairStep step = pass_settings();
+  models.resize(ntypes1 * ntypes1);
   for (int it = 1; it < ntypes1; it++)
-    for (int jt = 1; jt < ntypes1; jt++) {
-      TypePair &tp = type_pairs[it * ntypes1 + jt];
-      tp.hmin = hmin[it][jt];
-      tp.hmax = hmax[it][jt];
-      tp.six_pi_eta = 6.0 * LubContact::PI * eta[it][jt];
-      tp.pi_eta = LubContact::PI * eta[it][jt];
-      tp.kn = kn[it][jt];
-      tp.kt = kt[it][jt];
-      tp.mu = mu[it][jt];
-      tp.krep = krep[it][jt];
-      // coefficients cached for another pump form (pair_style given again) are stale
-      if (tp.resistance.form != static_cast<LubContact::PumpForm>(pump_form))
-        tp.seen_ai = tp.seen_aj = -1.0;
-      tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
-    }
+    for (int jt = 1; jt < ntypes1; jt++)
+      set_coefficients(models[it * ntypes1 + jt], coefficients(it, jt), step);
 
   if (neighbor->ago == 0) {
     // one ordering costs about what it saves in three steps: lists rebuilt
@@ -154,14 +141,18 @@ void PairLubContact::compute(int eflag, int vflag)
   }
 
   if (list->inum > 0) {
-#ifdef LUBCONTACT_HAVE_AVX2
-    if (use_avx512)
-      eval_avx512();
-    else if (use_avx2)
-      eval_avx2();
-    else
+    const bool tally = evflag || !active_observers.empty();
+    if (tally) {
+      if (force->newton_pair) eval_one_pair<1, 1>(); else eval_one_pair<1, 0>();
+    }
+#if LUBCONTACT_BATCH_WIDTH > 0
+    else if (batches_apply()) {
+      if (force->newton_pair) eval_batches<1>(); else eval_batches<0>();
+    }
 #endif
-      eval_instance<LubContact::Vec3>();
+    else {
+      if (force->newton_pair) eval_one_pair<0, 1>(); else eval_one_pair<0, 0>();
+    }
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
@@ -187,18 +178,18 @@ void PairLubContact::order_neighbours_by_kind()
     const int jnum = list->numneigh[i];
     if (jnum < 2) continue;
     int *const jlist = list->firstneigh[i];
-    const TypePair *const type_row = &type_pairs[type[i] * ntypes1];
+    const LubContact::PairModel *const model_row = &models[type[i] * ntypes1];
     if (static_cast<int>(kind_of_neighbour.size()) < jnum) kind_of_neighbour.resize(jnum);
     int counts[4] = {0, 0, 0, 0};
     bool in_order = true;
     for (int jj = 0, previous = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const TypePair &tp = type_row[type[j]];
+      const LubContact::PairCoefficients &c = model_row[type[j]].coeff;
       const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
                    dz = x[3 * i + 2] - x[3 * j + 2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      const double radsum = radius[i] + radius[j], near = radsum + tp.hmin,
-                   far = radsum + tp.hmax;
+      const double radsum = radius[i] + radius[j], near = radsum + c.hmin,
+                   far = radsum + c.hmax;
       // 0 touching, 1 within h_min, 2 within h_max, 3 beyond
       const int kind = (rsq >= radsum * radsum) + (rsq > near * near) + (rsq >= far * far);
       kind_of_neighbour[jj] = kind;
@@ -228,22 +219,25 @@ void PairLubContact::order_neighbours_by_kind()
 
 bool PairLubContact::some_repulsion() const
 {
-  for (const TypePair &tp : type_pairs)
-    if (tp.krep > 0.0) return true;
+  for (const LubContact::PairModel &model : models)
+    if (model.coeff.krep > 0.0) return true;
   return false;
 }
 
 /* ----------------------------------------------------------------------
-   Whether all atoms (owned and ghost) of each type have one radius, which
-   the lane form of the loop needs; type_radius[t] is then it, or -1 for a
-   type without atoms here.  A pass over the atoms, as fix adapt or a
-   polydisperse type may change radii at any step.
+   The batch loop runs on passes that tally nothing and whose atoms (owned
+   and ghost) of each type all have one radius; type_radius[t] is then it,
+   or -1 for a type without atoms here.  A pass over the atoms, as fix
+   adapt or a polydisperse type may change radii at any step.
 ------------------------------------------------------------------------- */
 
-bool PairLubContact::one_radius_per_type()
+bool PairLubContact::batches_apply()
 {
+#if LUBCONTACT_BATCH_WIDTH > 0
+  if (!use_batches || evflag || !active_observers.empty()) return false;
   const double *const radius = atom->radius;
   const int *const type = atom->type;
+  std::vector<double> &type_radius = batches->type_radius;
   type_radius.assign(atom->ntypes + 1, -1.0);
   const int nall = atom->nlocal + atom->nghost;
   for (int i = 0; i < nall; i++) {
@@ -254,60 +248,22 @@ bool PairLubContact::one_radius_per_type()
     }
   }
   return true;
+#else
+  return false;
+#endif
 }
 
-bool PairLubContact::lanes_apply()
+LubContact::PairCoefficients PairLubContact::coefficients(int i, int j) const
 {
-  return !evflag && active_observers.empty() && one_radius_per_type();
+  return {type_coeff[C_ETA][i][j], type_coeff[C_HMIN][i][j], type_coeff[C_HMAX][i][j], type_coeff[C_KN][i][j],
+          type_coeff[C_KT][i][j],  type_coeff[C_MU][i][j],   type_coeff[C_KREP][i][j]};
 }
 
-/* ----------------------------------------------------------------------
-   The lane form's queues (one per ordered type pair, empty) with what they
-   read of their type pair; the resistance coefficients follow the types'
-   radii.  Here, not in the AVX2 file: the std::vector code it needs must
-   not be compiled for AVX2 (tools/check-avx2-symbols).
-------------------------------------------------------------------------- */
-
-void PairLubContact::prepare_lane_queues()
+LubContact::PairStep PairLubContact::pass_settings() const
 {
-  using namespace LubContact;
-  const int ntypes1 = atom->ntypes + 1;
-  const auto level = static_cast<Lubrication>(lubrication_level);
-  // as in the one-pair loop: without lubrication or repulsion only touching pairs have forces
-  const bool touching_only = !some_repulsion() && level == Lubrication::None;
-
-  constexpr int QUEUE_DOUBLES = 4 * LaneQueue::NROWS * LaneQueue::CAPACITY;
-  const int nqueues = ntypes1 * ntypes1;
-  if (static_cast<int>(lane_queues.size()) != nqueues) {
-    lane_queues.assign(nqueues, LaneQueue());
-    lane_storage.assign(static_cast<size_t>(nqueues) * QUEUE_DOUBLES + 8, 0.0);
-    // 64-byte aligned rows for the lanes' aligned loads and stores
-    const auto address = reinterpret_cast<std::uintptr_t>(lane_storage.data());
-    double *base = lane_storage.data() + ((64 - address % 64) % 64) / sizeof(double);
-    for (int q = 0; q < nqueues; q++) lane_queues[q].rows = base + q * QUEUE_DOUBLES;
-  }
-  for (int it = 1; it < ntypes1; it++)
-    for (int jt = 1; jt < ntypes1; jt++) {
-      LaneQueue &q = lane_queues[it * ntypes1 + jt];
-      TypePair &tp = type_pairs[it * ntypes1 + jt];
-      q.count = 0;
-      q.tp = &tp;
-      q.ai = type_radius[it];
-      q.aj = type_radius[jt];
-      if (q.ai < 0.0 || q.aj < 0.0) {    // a type without atoms here: no pairs
-        q.cutsq = -1.0;
-        continue;
-      }
-      if (q.ai != tp.seen_ai || q.aj != tp.seen_aj) {
-        tp.resistance = resistance_coefficients(q.ai, q.aj, static_cast<PumpForm>(pump_form));
-        tp.at_hmin = evaluate_resistance(tp.resistance, tp.hmin, level);
-        tp.seen_ai = q.ai;
-        tp.seen_aj = q.aj;
-      }
-      q.radsum = q.ai + q.aj;
-      const double cut = q.radsum + (touching_only ? 0.0 : tp.hmax);
-      q.cutsq = cut * cut;
-    }
+  // no history increments while LAMMPS sets up a run (forces are then
+  // recomputed at the same positions)
+  return {lubrication, pump_form, overlap_limit, dt, update->setupflag == 0};
 }
 
 /* ---------------------------------------------------------------------- */
@@ -374,13 +330,7 @@ void PairLubContact::allocate()
   for (int i = 1; i < np1; i++)
     for (int j = i; j < np1; j++) setflag[i][j] = 0;
   memory->create(cutsq, np1, np1, "pair:cutsq");
-  memory->create(eta, np1, np1, "pair:eta");
-  memory->create(hmin, np1, np1, "pair:hmin");
-  memory->create(hmax, np1, np1, "pair:hmax");
-  memory->create(kn, np1, np1, "pair:kn");
-  memory->create(kt, np1, np1, "pair:kt");
-  memory->create(mu, np1, np1, "pair:mu");
-  memory->create(krep, np1, np1, "pair:krep");
+  memory->create(type_coeff, NCOEFF, np1, np1, "pair:coeff");
   maxrad_type = new double[np1];
   for (int i = 0; i < np1; i++) maxrad_type[i] = 0.0;
 }
@@ -399,19 +349,19 @@ void PairLubContact::settings(int narg, char **arg)
     const std::string value = arg[iarg + 1];
     if (key == "lubrication") {
       if (value == "none")
-        lubrication_level = static_cast<int>(LubContact::Lubrication::None);
+        lubrication = Lubrication::None;
       else if (value == "squeeze")
-        lubrication_level = static_cast<int>(LubContact::Lubrication::Squeeze);
+        lubrication = Lubrication::Squeeze;
       else if (value == "full")
-        lubrication_level = static_cast<int>(LubContact::Lubrication::Full);
+        lubrication = Lubrication::Full;
       else
         error->all(FLERR, "pair_style lubcontact: lubrication must be none, squeeze or full, not {}",
                    value);
     } else if (key == "pump") {
       if (value == "seed")
-        pump_form = static_cast<int>(LubContact::PumpForm::Seed);
+        pump_form = PumpForm::Seed;
       else if (value == "kim/karrila")
-        pump_form = static_cast<int>(LubContact::PumpForm::KimKarrila);
+        pump_form = PumpForm::KimKarrila;
       else
         error->all(FLERR, "pair_style lubcontact: pump must be seed or kim/karrila, not {}", value);
     } else if (key == "overlap_limit") {
@@ -421,15 +371,13 @@ void PairLubContact::settings(int narg, char **arg)
                                                    "a fraction of the smaller diameter");
     } else if (key == "kernel") {
       if (value == "auto")
-        kernel = KERNEL_AUTO;
+        kernel = Kernel::Auto;
       else if (value == "generic")
-        kernel = KERNEL_GENERIC;
-      else if (value == "avx2")
-        kernel = KERNEL_AVX2;
-      else if (value == "avx512")
-        kernel = KERNEL_AVX512;
+        kernel = Kernel::Generic;
+      else if (value == "simd")
+        kernel = Kernel::Simd;
       else
-        error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic, avx2 or avx512, not {}",
+        error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic or simd, not {}",
                    value);
     } else if (key == "estimate") {
       if (value != "yes" && value != "no")
@@ -488,13 +436,7 @@ void PairLubContact::coeff(int narg, char **arg)
 
 void PairLubContact::set_coeff(int i, int j, const double *values)
 {
-  eta[i][j] = values[C_ETA];
-  hmin[i][j] = values[C_HMIN];
-  hmax[i][j] = values[C_HMAX];
-  kn[i][j] = values[C_KN];
-  kt[i][j] = values[C_KT];
-  mu[i][j] = values[C_MU];
-  krep[i][j] = values[C_KREP];
+  for (int k = 0; k < NCOEFF; k++) type_coeff[k][i][j] = values[k];
 }
 
 // Each coefficient finite and in its range (where: the command, or file and line).
@@ -627,28 +569,26 @@ void PairLubContact::init_style()
   }
 
   // a standard half list out to (largest radii + h_max), with pair history
-  LubContactCompat::request_history_list(neighbor, this, instance_me);
+#if LUBCONTACT_API_2022
+  neighbor->add_request(this, NeighConst::REQ_HISTORY);
+#else
+  const int irequest = neighbor->request(this, instance_me);    // (may grow requests)
+  neighbor->requests[irequest]->history = 1;
+#endif
 
   dt = update->dt;
 
-  if (kernel == KERNEL_AVX2 && !cpu_has_avx2())
+  if (kernel == Kernel::Simd && LUBCONTACT_BATCH_WIDTH == 0)
     error->all(FLERR,
-               "pair_style lubcontact: kernel avx2 needs a build for x86-64 running on a CPU "
-               "with AVX2 and FMA, and this is not one (use kernel auto or generic)");
-  if (kernel == KERNEL_AVX512 && !cpu_has_avx512())
-    error->all(FLERR,
-               "pair_style lubcontact: kernel avx512 needs a build for x86-64 running on a CPU "
-               "with AVX-512 (F and DQ), AVX2 and FMA, and this is not one (use kernel auto, "
-               "avx2 or generic)");
-  // (a kernel asked for on a CPU without it has stopped above)
-  const bool avx512 = (kernel == KERNEL_AVX512 || kernel == KERNEL_AUTO) && cpu_has_avx512();
-  const bool avx2 = !avx512 && kernel != KERNEL_GENERIC && cpu_has_avx2();
-  if (comm->me == 0 && (avx2 != use_avx2 || avx512 != use_avx512 || !kernel_reported))
-    utils::logmesg(lmp, "pair lubcontact: force loop built for {}\n",
-                   avx512 ? "AVX-512, AVX2 and FMA (kernel avx512)"
-                          : (avx2 ? "AVX2 and FMA (kernel avx2)" : "any CPU (kernel generic)"));
-  use_avx2 = avx2;
-  use_avx512 = avx512;
+               "pair_style lubcontact: kernel simd needs a build whose compiler has vector types "
+               "(GCC or Clang, for x86-64 or ARM), and this is not one (use kernel auto or generic)");
+  const bool batched = (kernel != Kernel::Generic) && LUBCONTACT_BATCH_WIDTH > 0;
+  if (comm->me == 0 && (batched != use_batches || !kernel_reported))
+    utils::logmesg(lmp, "pair lubcontact: force loop {}\n",
+                   batched ? fmt::format("in batches of {} pairs ({}; kernel simd)",
+                                         LUBCONTACT_BATCH_WIDTH, LUBCONTACT_BATCH_ISA)
+                           : std::string("one pair at a time (kernel generic)"));
+  use_batches = batched;
   kernel_reported = true;
 
   if (fix_history == nullptr) {
@@ -667,26 +607,6 @@ void PairLubContact::init_style()
   delete[] local;
   // here, before the neighbour lists are set up with h_max in the cutoff
   check_hmax_against_radii();
-}
-
-// Whether this build has the AVX2 loop and the CPU can run it.
-bool PairLubContact::cpu_has_avx2()
-{
-#if defined(LUBCONTACT_HAVE_AVX2)
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return false;
-#endif
-}
-
-bool PairLubContact::cpu_has_avx512()
-{
-#if defined(LUBCONTACT_HAVE_AVX2)
-  return cpu_has_avx2() && __builtin_cpu_supports("avx512f") &&
-      __builtin_cpu_supports("avx512dq");
-#else
-  return false;
-#endif
 }
 
 /* The timestep estimate needs the mixed coefficients, which init_one() sets
@@ -717,7 +637,9 @@ void PairLubContact::warn_if_no_history()
       double del[3];
       for (int k = 0; k < 3; k++) del[k] = x[i][k] - x[j][k];
       const double radsum = radius[i] + radius[j];
-      if (dot3(del, del) >= radsum * radsum || mu[it][jt] <= 0.0 || kt[it][jt] <= 0.0) continue;
+      if (dot3(del, del) >= radsum * radsum || type_coeff[C_MU][it][jt] <= 0.0 ||
+          type_coeff[C_KT][it][jt] <= 0.0)
+        continue;
       // with newton off a pair with a ghost is also on the ghost's own rank
       const double w = (j < atom->nlocal || force->newton_pair) ? 1.0 : 0.5;
       const double *u = &fix_history->firstvalue[i][SIZE_HISTORY * jj];
@@ -745,7 +667,7 @@ void PairLubContact::check_hmax_against_radii()
   double max_hmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
-      if (setflag[i][j]) max_hmax = MAX(max_hmax, hmax[i][j]);
+      if (setflag[i][j]) max_hmax = MAX(max_hmax, type_coeff[C_HMAX][i][j]);
   if (max_hmax >= min_radius)
     error->all(FLERR,
                "pair lubcontact: h_max {} must be smaller than the smallest sphere radius {} "
@@ -757,22 +679,14 @@ void PairLubContact::check_hmax_against_radii()
 
 double PairLubContact::init_one(int i, int j)
 {
-  if (setflag[i][j] == 0) {
-    // mixing: means for lengths, viscosity and friction, geometric means for stiffnesses
-    double values[NCOEFF];
-    values[C_ETA] = 0.5 * (eta[i][i] + eta[j][j]);
-    values[C_HMIN] = 0.5 * (hmin[i][i] + hmin[j][j]);
-    values[C_HMAX] = 0.5 * (hmax[i][i] + hmax[j][j]);
-    values[C_KN] = std::sqrt(kn[i][i] * kn[j][j]);
-    values[C_KT] = std::sqrt(kt[i][i] * kt[j][j]);
-    values[C_MU] = 0.5 * (mu[i][i] + mu[j][j]);
-    values[C_KREP] = std::sqrt(krep[i][i] * krep[j][j]);
-    set_coeff(i, j, values);
+  double values[NCOEFF];
+  for (int k = 0; k < NCOEFF; k++) {
+    const double a = type_coeff[k][i][i], b = type_coeff[k][j][j];
+    if (setflag[i][j] == 0) type_coeff[k][i][j] = coeff_geometric_mean[k] ? std::sqrt(a * b) : 0.5 * (a + b);
+    values[k] = type_coeff[k][i][j];
   }
-  const double values[NCOEFF] = {eta[i][j], hmin[i][j], hmax[i][j], kn[i][j],
-                                 kt[i][j],  mu[i][j],   krep[i][j]};
   set_coeff(j, i, values);
-  return maxrad_type[i] + maxrad_type[j] + hmax[i][j];
+  return maxrad_type[i] + maxrad_type[j] + type_coeff[C_HMAX][i][j];
 }
 
 /* ----------------------------------------------------------------------
@@ -801,25 +715,24 @@ void PairLubContact::estimate_stable_timestep()
   double dt_stable = INFINITY;
   int worst_i = 0, worst_j = 0;
   const char *worst_mode = "";
-  const auto level = static_cast<Lubrication>(lubrication_level);
-  const auto form = static_cast<PumpForm>(pump_form);
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       const double mi = lightest[i], mj = lightest[j];
       const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
-      const Resistance res = pair_resistance(ai, aj, hmin[i][j], level, form);
+      const PairCoefficients c = coefficients(i, j);
+      const Resistance res = pair_resistance(ai, aj, c.hmin, lubrication, pump_form);
       const double meff = mi * mj / (mi + mj);
-      const double six_pi_eta = 6.0 * PI * eta[i][j];
-      const double hm = hmin[i][j];
-      const double krep_stiffness = 1.25 * krep[i][j] / (hm * hm * std::sqrt(std::sqrt(hm)));
+      const double six_pi_eta = 6.0 * PI * c.eta;
+      const double hm = c.hmin;
+      const double krep_stiffness = 1.25 * c.krep / (hm * hm * std::sqrt(std::sqrt(hm)));
       // solid-sphere moments of inertia 0.4 m a^2: a tangential push at the
       // surface moves it 3.5 times as far as the same push at the centre
       const double mode_dt[3] = {
-          critical_timestep(meff, kn[i][j] + krep_stiffness, six_pi_eta * res.squeeze),
-          critical_timestep(meff / 3.5, kt[i][j], six_pi_eta * res.shear),
+          critical_timestep(meff, c.kn + krep_stiffness, six_pi_eta * res.squeeze),
+          critical_timestep(meff / 3.5, c.kt, six_pi_eta * res.shear),
           critical_timestep(0.4 * (mi * ai * ai) * (mj * aj * aj) / (mi * ai * ai + mj * aj * aj),
-                            0.0, PI * eta[i][j] * res.pump)};
+                            0.0, PI * c.eta * res.pump)};
       const char *mode_names[3] = {"normal contact spring and squeeze lubrication",
                                    "tangential spring and shear lubrication",
                                    "pump lubrication of rotations"};
@@ -862,22 +775,23 @@ void PairLubContact::estimate_stable_timestep()
 
 void PairLubContact::write_restart_settings(FILE *fp)
 {
-  fwrite(&lubrication_level, sizeof(int), 1, fp);
-  fwrite(&pump_form, sizeof(int), 1, fp);
+  const int level_and_form[2] = {static_cast<int>(lubrication), static_cast<int>(pump_form)};
+  fwrite(level_and_form, sizeof(int), 2, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
   fwrite(&estimate_flag, sizeof(int), 1, fp);
 }
 
 void PairLubContact::read_restart_settings(FILE *fp)
 {
+  int level_and_form[2];
   if (comm->me == 0) {
-    utils::sfread(FLERR, &lubrication_level, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &pump_form, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, level_and_form, sizeof(int), 2, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &estimate_flag, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(&lubrication_level, 1, MPI_INT, 0, world);
-  MPI_Bcast(&pump_form, 1, MPI_INT, 0, world);
+  MPI_Bcast(level_and_form, 2, MPI_INT, 0, world);
+  lubrication = static_cast<Lubrication>(level_and_form[0]);
+  pump_form = static_cast<PumpForm>(level_and_form[1]);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&estimate_flag, 1, MPI_INT, 0, world);
 }
@@ -889,8 +803,8 @@ void PairLubContact::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (setflag[i][j]) {
-        const double values[NCOEFF] = {eta[i][j], hmin[i][j], hmax[i][j], kn[i][j],
-                                       kt[i][j],  mu[i][j],   krep[i][j]};
+        double values[NCOEFF];
+        for (int k = 0; k < NCOEFF; k++) values[k] = type_coeff[k][i][j];
         fwrite(values, sizeof(double), NCOEFF, fp);
       }
     }
@@ -926,51 +840,38 @@ double PairLubContact::single(int i, int j, int itype, int jtype, double rsq,
   for (int k = 0; k < NSINGLE; k++) svector[k] = 0.0;
   fforce = 0.0;
 
-  double *radius = atom->radius;
-  const double ai = radius[i], aj = radius[j];
-  const double r = std::sqrt(rsq);
-  const double h = r - ai - aj;
+  const double ai = atom->radius[i], aj = atom->radius[j];
+  const double h = std::sqrt(rsq) - ai - aj;
   svector[S_GAP] = h;
-  if (h >= hmax[itype][jtype]) return 0.0;
+  if (h >= type_coeff[C_HMAX][itype][jtype]) return 0.0;
 
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  const double h_eff = (h > hmin[itype][jtype]) ? h : hmin[itype][jtype];
-  const double n[3] = {(x[i][0] - x[j][0]) / r, (x[i][1] - x[j][1]) / r, (x[i][2] - x[j][2]) / r};
-  const double vr[3] = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-  const double vn = dot3(vr, n);
-  double dvt[3];
-  surface_tangential_velocity(vr, n, omega[i], omega[j], ai, aj, dvt);
-  const Resistance res = pair_resistance(ai, aj, h_eff, static_cast<Lubrication>(lubrication_level),
-                                         static_cast<PumpForm>(pump_form));
-  const double six_pi_eta = 6.0 * PI * eta[itype][jtype];
-  const double flub_n = -six_pi_eta * res.squeeze * vn;
-  svector[S_LUB_NORMAL] = flub_n;
-  svector[S_LUB_TANGENTIAL] = six_pi_eta * res.shear * std::sqrt(dot3(dvt, dvt));
-  const double frep = (krep[itype][jtype] > 0.0) ? repulsion_force(krep[itype][jtype], h_eff) : 0.0;
-  svector[S_REPULSION] = frep;
+  PairStep step = pass_settings();
+  step.update_history = false;
+  PairModel model;
+  set_coefficients(model, coefficients(itype, jtype), step);
+  set_radii(model, ai, aj, step);
+  const Vec3 wi = Vec3::load(atom->omega[i]), wj = Vec3::load(atom->omega[j]);
+  PairState<double> pair;
+  pair.del = Vec3::load(atom->x[i]) - Vec3::load(atom->x[j]);
+  pair.rsq = rsq;
+  pair.vr = Vec3::load(atom->v[i]) - Vec3::load(atom->v[j]);
+  pair.wsum = ai * wi + aj * wj;
+  pair.dw = wi - wj;
+  // the stored history of this pair: in i's row, or negated in j's row
+  pair.history = {0.0, 0.0, 0.0};
+  if (const double *stored = find_history(i, j))
+    pair.history = Vec3::load(stored);
+  else if (const double *stored_by_j = find_history(j, i))
+    pair.history = (-1.0) * Vec3::load(stored_by_j);
+  const PairResult<double> out = pair_forces(pair, model, step);
 
-  double energy = 0.0, fc_n = 0.0;
-  if (h < 0.0) {
-    const double delta = -h;
-    fc_n = kn[itype][jtype] * delta;
-    // the stored history of this pair: in i's row, or negated in j's row
-    double u[3] = {0.0, 0.0, 0.0};
-    const double *stored = find_history(i, j);
-    double sign = 1.0;
-    if (!stored) {
-      stored = find_history(j, i);
-      sign = -1.0;
-    }
-    if (stored)
-      for (int k = 0; k < 3; k++) u[k] = sign * stored[k];
-    double fc_t[3];
-    tangential_contact_force(kt[itype][jtype], mu[itype][jtype], fc_n, u, fc_t);
-    svector[S_CONTACT_NORMAL] = fc_n;
-    svector[S_CONTACT_TANGENTIAL] = std::sqrt(dot3(fc_t, fc_t));
-    energy = contact_energy(kn[itype][jtype], kt[itype][jtype], delta, u);
-  }
-  fforce = (flub_n + fc_n + frep) / r;
-  return energy;
+  svector[S_LUB_NORMAL] = out.flub_n;
+  svector[S_LUB_TANGENTIAL] = std::sqrt(dot(out.flub_t, out.flub_t));
+  svector[S_CONTACT_NORMAL] = out.fc_n;
+  svector[S_CONTACT_TANGENTIAL] = std::sqrt(dot(out.fc_t, out.fc_t));
+  svector[S_REPULSION] = out.frep;
+  fforce = (out.flub_n + out.fc_n + out.frep) / std::sqrt(rsq);
+  return out.contact ? contact_energy(model.coeff.kn, model.coeff.kt, -h, out.history) : 0.0;
 }
 
 // History of pair (i, j) as stored in local atom i's neighbour row, or null.
@@ -989,13 +890,8 @@ const double *PairLubContact::find_history(int i, int j) const
 void *PairLubContact::extract(const char *name, int &dim)
 {
   dim = 2;
-  if (strcmp(name, "eta") == 0) return (void *) eta;
-  if (strcmp(name, "h_min") == 0) return (void *) hmin;
-  if (strcmp(name, "h_max") == 0) return (void *) hmax;
-  if (strcmp(name, "k_n") == 0) return (void *) kn;
-  if (strcmp(name, "k_t") == 0) return (void *) kt;
-  if (strcmp(name, "mu_p") == 0) return (void *) mu;
-  if (strcmp(name, "k_rep") == 0) return (void *) krep;
+  for (int k = 0; k < NCOEFF; k++)
+    if (strcmp(name, coeff_names[k]) == 0) return (void *) type_coeff[k];
   return nullptr;
 }
 
@@ -1023,15 +919,19 @@ void PairLubContact::remove_observer(LubContactObserver *observer)
 double PairLubContact::memory_usage()
 {
   const double n = atom->ntypes + 1;
-  return Pair::memory_usage() + 7.0 * n * n * sizeof(double) + n * sizeof(double) +
-      static_cast<double>(lane_storage.size()) * sizeof(double) +
-      static_cast<double>(lane_queues.size()) * sizeof(LaneQueue);
+  double bytes = Pair::memory_usage() + NCOEFF * n * n * sizeof(double) + n * sizeof(double) +
+      static_cast<double>(models.size()) * sizeof(LubContact::PairModel);
+#if LUBCONTACT_BATCH_WIDTH > 0
+  bytes += static_cast<double>(batches->storage.size()) * sizeof(double) +
+      static_cast<double>(batches->queues.size()) * sizeof(BatchQueues::Queue);
+#endif
+  return bytes;
 }
 
 double PairLubContact::atom2cut(int i)
 {
   double cut_hmax = 0.0;
-  for (int t = 1; t <= atom->ntypes; t++) cut_hmax = MAX(cut_hmax, hmax[atom->type[i]][t]);
+  for (int t = 1; t <= atom->ntypes; t++) cut_hmax = MAX(cut_hmax, type_coeff[C_HMAX][atom->type[i]][t]);
   return 2.0 * atom->radius[i] + cut_hmax;
 }
 
@@ -1039,6 +939,6 @@ double PairLubContact::radii2cut(double r1, double r2)
 {
   double cut_hmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = 1; j <= atom->ntypes; j++) cut_hmax = MAX(cut_hmax, hmax[i][j]);
+    for (int j = 1; j <= atom->ntypes; j++) cut_hmax = MAX(cut_hmax, type_coeff[C_HMAX][i][j]);
   return r1 + r2 + cut_hmax;
 }

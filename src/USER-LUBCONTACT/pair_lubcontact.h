@@ -23,6 +23,7 @@ PairStyle(lubcontact,PairLubContact);
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,8 @@ class PairLubContact : public Pair {
   // Per-pair extras of single(), in svector order.
   enum SingleExtra { S_LUB_NORMAL = 0, S_LUB_TANGENTIAL, S_CONTACT_NORMAL, S_CONTACT_TANGENTIAL,
                      S_REPULSION, S_GAP, NSINGLE };
+  // which form of the force loop runs: keyword kernel
+  enum class Kernel { Auto, Generic, Simd };
 
   PairLubContact(class LAMMPS *);
   ~PairLubContact() override;
@@ -86,43 +89,32 @@ class PairLubContact : public Pair {
   void add_observer(class LubContactObserver *);
   void remove_observer(class LubContactObserver *);
 
-  // Parameters of a type pair, public for the computes.
-  double hmin_of(int itype, int jtype) const { return hmin[itype][jtype]; }
-  double hmax_of(int itype, int jtype) const { return hmax[itype][jtype]; }
-  double kn_of(int itype, int jtype) const { return kn[itype][jtype]; }
-  class FixNeighHistory *history_fix() const { return fix_history; }
-
   static constexpr int SIZE_HISTORY = 3;
-  enum Kernel { KERNEL_AUTO = 0, KERNEL_GENERIC, KERNEL_AVX2, KERNEL_AVX512 };
 
  protected:
   // settings
-  int lubrication_level;    // LubContact::Lubrication
-  int pump_form;            // LubContact::PumpForm
+  LubContact::Lubrication lubrication;
+  LubContact::PumpForm pump_form;
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last
-  int kernel;               // Kernel: which build of the force loop to run
-  bool use_avx2, use_avx512;    // resolved at init_style
+  Kernel kernel;
+  bool use_batches;         // resolved at init_style
   bool kernel_reported;     // the log has said which loop runs
   bool history_checked;     // the first run set-up has looked for lost contact histories
 
-  // per type pair coefficients
-  double **eta, **hmin, **hmax, **kn, **kt, **mu, **krep;
+  // The coefficients of each type pair, type_type_coeff[k][i][j] (k: the order of
+  // pair_coeff): set by pair_coeff, mixing and restart, read (and written by
+  // fix adapt) through extract().  Everything else reads them as the
+  // LubContact::PairCoefficients of coefficients(i, j).
+  double ***type_coeff;
   double *maxrad_type;    // largest radius of each type, for the cutoff
+  LubContact::PairCoefficients coefficients(int i, int j) const;
+  LubContact::PairStep pass_settings() const;
 
-  // what the pair loop reads per type pair, in one contiguous row (refilled
-  // each pass, since fix adapt may change the coefficients), with the
-  // resistance coefficients of the radii last seen as (i, j) (with one radius
-  // per type, the usual case, those are computed once) and the resistances
-  // they give at h_min, which every pair closer than h_min feels
-  struct TypePair {
-    double hmin, hmax, six_pi_eta, pi_eta, kn, kt, mu, krep;
-    double seen_ai = -1.0, seen_aj = -1.0;    // no radius matches before the first pair
-    LubContact::ResistanceCoefficients resistance;
-    LubContact::Resistance at_hmin;
-  };
-  std::vector<TypePair> type_pairs;
+  // What the force loops read of each ordered type pair, refreshed every
+  // pass; its resistance coefficients are those of the radii last seen.
+  std::vector<LubContact::PairModel> models;
 
   double dt;
   class FixNeighHistory *fix_history;
@@ -131,48 +123,17 @@ class PairLubContact : public Pair {
   std::vector<class LubContactObserver *> observers;
   std::vector<class LubContactObserver *> active_observers;    // those that want this pass
 
-  // the force loop (pair_lubcontact_loop.h), for a 3-vector type V
-  template <class V> void eval_instance();
-  template <class V, int TALLY, int NEWTON_PAIR, int REPULSION> void eval();
-  void eval_avx2();    // pair_lubcontact_avx2.cpp, built on x86-64 only
-  void eval_avx2_one_pair();
-  void eval_avx512();    // pair_lubcontact_avx512.cpp, built on x86-64 only
+  // The force loops (pair_lubcontact_loop.h): one pair at a time (every
+  // pass: TALLY for those that tally energy and virial or feed observers),
+  // or batches of the pairs of one type pair (passes that tally nothing,
+  // with one radius per type), as pair_forces<Batch>.
+  template <int TALLY, int NEWTON_PAIR> void eval_one_pair();
+  template <int NEWTON_PAIR> void eval_batches();
+  struct BatchQueues;    // the batch loop's queues of pairs
+  std::unique_ptr<BatchQueues> batches;
+  bool batches_apply();
 
-  // The lane form of the loop (AVX2 and AVX-512 builds, passes that tally
-  // nothing, one radius per type): the pairs inside the cut-off are queued
-  // by type pair, their rows copied into the queue, then worked on four or
-  // eight at a time, one pair per lane of a register, and their results
-  // added to the atoms' rows.
-  struct LaneQueue {
-    static constexpr int CAPACITY = 16;    // pairs; a multiple of 4 and 8
-    // per pair, rows of four doubles in lane_storage: x_i - x_j with its
-    // squared length, v_i - v_j, a_i w_i + a_j w_j, w_i - w_j, the history;
-    // the results take the first rows' places: force and torque on i, torque
-    // on j, then the new history and whether the pair touches
-    enum Row { DEL = 0, VR, WSUM, DW, U, NROWS, F = DEL, TI = VR, TJ = WSUM };
-    double *rows;
-    int count;
-    double ai, aj, radsum, cutsq;    // of the type pair, whose coefficients are in tp
-    TypePair *tp;
-    int i[CAPACITY], j[CAPACITY];
-    double *history[CAPACITY];
-    int *touch[CAPACITY];
-    static int offset(int r, int k) { return 4 * (r * CAPACITY + k); }
-    double *row(int r, int k) { return rows + offset(r, k); }
-  };
-  std::vector<LaneQueue> lane_queues;    // one per ordered type pair
-  std::vector<double> lane_storage;
-  std::vector<double> type_radius;       // the radius of each type's atoms, if all alike
   bool some_repulsion() const;    // some type pair has k_rep > 0
-  bool one_radius_per_type();
-  // the lane form runs on this pass: it tallies nothing, one radius per type
-  bool lanes_apply();
-  void prepare_lane_queues();
-  template <class L> void eval_lane_form();    // pair_lubcontact_lanes.h
-  template <class L, int NEWTON_PAIR> void eval_lanes();
-  template <class L, int NEWTON_PAIR> void work_lane_queue(LaneQueue &);
-  static bool cpu_has_avx2();
-  static bool cpu_has_avx512();
   void allocate();
   void order_neighbours_by_kind();
   // its scratch rows, kept between calls

@@ -114,7 +114,7 @@ CASES = [
      f"{PS}: lubrication must be none, squeeze or full, not half"),
     ("style pump", style("pump kim"), f"{PS}: pump must be seed or kim/karrila, not kim"),
     ("style kernel", style("kernel sse"),
-     f"{PS}: kernel must be auto, generic, avx2 or avx512, not sse"),
+     f"{PS}: kernel must be auto, generic or simd, not sse"),
     ("style estimate", style("estimate maybe"), f"{PS}: estimate must be yes or no, not maybe"),
     ("style no value", style("pump seed lubrication"), f"{PS}: keyword lubrication needs a value"),
     ("style unknown", style("squish yes"),

@@ -14,7 +14,7 @@ import tempfile
 import numpy as np
 import pytest
 
-from conftest import new_lammps, pack_suspension, run_deck, shear_commands
+from conftest import build_paths, new_lammps, pack_suspension, run_deck, shear_commands
 
 STEPS = 300
 TOL = 1e-8
@@ -97,39 +97,30 @@ def cpu_flags():
         return set(next((line.split() for line in f if line.startswith("flags")), []))
 
 
-def cpu_has_avx2():
-    return {"avx2", "fma"} <= cpu_flags()
-
-
-def cpu_has_avx512():
-    return cpu_has_avx2() and {"avx512f", "avx512dq"} <= cpu_flags()
-
-
-@pytest.mark.parametrize("kernel", ["generic", "avx2"])
+@pytest.mark.parametrize("kernel", ["generic", "simd"])
 def test_the_loops_of_each_build_give_the_same_forces(packing, reference_run, kernel):
-    # the reference runs kernel auto: the best build the CPU has (avx512 here
-    # when it has AVX-512, then avx2); on a CPU without AVX2 only generic runs
-    if kernel == "avx2" and not cpu_has_avx2():
-        pytest.skip("this CPU has no AVX2: kernel avx2 is an error here")
+    # the reference runs kernel auto: the batch loop where the build has one
     assert_same(sheared(packing, kernel=kernel), reference_run)
 
 
 def test_one_type_of_two_sizes_gives_the_same_forces(packing, reference_run):
-    # with every sphere in type 1 the x86-64 builds run their one-pair form
-    # (the lane forms, which the reference runs, need one radius per type);
-    # both types have the same coefficients, so the physics is the same
+    # with every sphere in type 1 the pair style runs its one-pair loop (the
+    # batch loop, which the reference runs, needs one radius per type); both
+    # types have the same coefficients, so the physics is the same
     one_type = ["set type 2 type 1"]
     assert_same(sheared(packing, extra=one_type), reference_run)
     assert_same(sheared(packing, extra=one_type, kernel="generic"), reference_run)
 
 
-def test_kernel_auto_picks_the_best_build_the_cpu_has(packing, tmp_path):
+def test_kernel_auto_runs_batches_as_wide_as_the_cpu_has(packing, tmp_path):
     rc, screen, _ = run_deck(shear_commands(*packing) + ["run 0"], tmp_path)
     assert rc == 0, screen[-1500:]
-    want = ("(kernel avx512)" if cpu_has_avx512() else
-            "(kernel avx2)" if cpu_has_avx2() else "(kernel generic)")
-    assert "pair lubcontact: force loop built for" in screen, screen[-1500:]
-    assert want in screen, screen[-1500:]
+    assert "pair lubcontact: force loop in batches of" in screen, screen[-1500:]
+    if build_paths().get("arch") == "native":    # the build's vectors are this CPU's
+        flags = cpu_flags()
+        want = ("8 pairs (AVX-512" if "avx512f" in flags else
+                "4 pairs (AVX" if "avx" in flags else "2 pairs (SSE2")
+        assert want in screen, screen[-1500:]
 
 
 @pytest.mark.parametrize("every,check", [(10, "yes"), (1, "no")])

@@ -5,6 +5,7 @@
 // (d_i, d_j) and the surface gap h; they never call the header's helpers.
 
 #include "lubcontact_kernels.h"
+#include "reference_series.h"
 
 #include <gtest/gtest.h>
 
@@ -15,73 +16,7 @@ using namespace LubContact;
 
 namespace {
 
-typedef long double ld;
-
-const ld PI_L = 3.141592653589793238462643383279502884L;
-
-/* ---- independent transcription of physics-notes section 1 ----
-   a_i = d_i/2, beta = d_j/d_i, xi = h/a_i = 2h/d_i, L = ln(1/xi)             */
-
-struct OneSide {
-  ld a, beta, xi, L;
-};
-
-OneSide side(ld di, ld dj, ld h)
-{
-  OneSide s;
-  s.a = di / 2.0L;
-  s.beta = dj / di;
-  s.xi = 2.0L * h / di;
-  s.L = std::log(di / (2.0L * h));
-  return s;
-}
-
-// a_sq (a length), written with powl and the leading term as a*^2/h where
-// a* = d_i d_j / (2 (d_i + d_j)) is the reduced radius.
-ld ref_squeeze(ld di, ld dj, ld h)
-{
-  const OneSide s = side(di, dj, h);
-  const ld b = s.beta;
-  const ld astar = di * dj / (2.0L * (di + dj));
-  const ld lead = astar * astar / h;
-  const ld c_ln = (1.0L + 7.0L * b + std::pow(b, 2)) / (5.0L * std::pow(1.0L + b, 3));
-  const ld c_xiln = (1.0L + 18.0L * b - 29.0L * std::pow(b, 2) + 18.0L * std::pow(b, 3) +
-                     std::pow(b, 4)) /
-      (21.0L * std::pow(1.0L + b, 4));
-  return lead + s.a * (c_ln * s.L + c_xiln * s.xi * s.L);
-}
-
-ld ref_shear(ld di, ld dj, ld h)
-{
-  const OneSide s = side(di, dj, h);
-  const ld b = s.beta;
-  const ld c_ln = 4.0L * b * (2.0L + b + 2.0L * std::pow(b, 2)) / (15.0L * std::pow(1.0L + b, 3));
-  const ld c_xiln = 4.0L *
-      (16.0L - 45.0L * b + 58.0L * std::pow(b, 2) - 45.0L * std::pow(b, 3) +
-       16.0L * std::pow(b, 4)) /
-      (375.0L * std::pow(1.0L + b, 4));
-  return s.a * (c_ln * s.L + c_xiln * s.xi * s.L);
-}
-
-// dimensionless a_pu, seed (Ness & Sun / old lubricate/poly) form
-ld ref_pump_seed(ld di, ld dj, ld h)
-{
-  const OneSide s = side(di, dj, h);
-  const ld b = s.beta;
-  return b * (4.0L + b) / (10.0L * std::pow(1.0L + b, 2)) * s.L +
-      (32.0L - 33.0L * b + 83.0L * std::pow(b, 2) + 43.0L * std::pow(b, 3)) /
-      (250.0L * std::pow(1.0L + b, 3)) * s.xi * s.L;
-}
-
-// dimensionless a_pu, Kim & Karrila eq. 9.27 form
-ld ref_pump_kk(ld di, ld dj, ld h)
-{
-  const OneSide s = side(di, dj, h);
-  const ld b = s.beta;
-  return 2.0L * b / (5.0L * (1.0L + b)) * s.L +
-      2.0L * (8.0L + 6.0L * b + 33.0L * std::pow(b, 2)) / (125.0L * std::pow(1.0L + b, 2)) *
-      s.xi * s.L;
-}
+using namespace reference;
 
 double rel(double got, ld want)
 {

@@ -1,4 +1,4 @@
-// Random 3-vectors for the unit tests of the AVX2 forms.
+// Random 3-vectors for the unit tests.
 #ifndef LUBCONTACT_UNIT_RANDOM_H
 #define LUBCONTACT_UNIT_RANDOM_H
 

@@ -26,7 +26,7 @@ PACKING = os.path.join(REPO, "examples", "packing", "in.packing")
 LOCK = "/tmp/lubcontact-bench.lock"
 
 sys.path.insert(0, os.path.join(REPO, "python"))
-from lubcontact.reversal import launcher  # noqa: E402  (the build's lmp_lubcontact)
+from lubcontact import launcher_path as launcher  # noqa: E402  (the build's lmp_lubcontact)
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 for key in [k for k in ENV if k.startswith(("OMPI_COMM_WORLD", "PMIX_", "OMPI_MCA_ess"))]:

@@ -10,36 +10,41 @@ MPI (pass ``comm=`` an mpi4py communicator, as for ``lammps.lammps``)::
 
 The shared library is found through, in order: the LUBCONTACT_LIB
 environment variable, the build folder named by LUBCONTACT_BUILD_DIR, the
-repository's own build/ folder, and the system library path.
+repository's own build/ folder, and the system library path;
+``launcher_path()``, the build's ``lmp_lubcontact``, through the same build
+folders and then PATH.
 """
 
 import ctypes
 import ctypes.util
 import os
+import shutil
 
 import lammps as _lammps_module
 
-__all__ = ["lammps", "library_path", "styles"]
+__all__ = ["lammps", "launcher_path", "library_path", "styles"]
 
 _REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 _library = None
 
 
-def _from_build_dir(build_dir):
-    paths = os.path.join(build_dir, "lubcontact-paths.txt")
-    if not os.path.exists(paths):
-        return None
-    with open(paths) as f:
-        entries = dict(line.strip().split("=", 1) for line in f if "=" in line)
-    return entries.get("library")
+def _from_build_dirs(key):
+    """[path of key (library, launcher)] from lubcontact-paths.txt of the build
+    folder named by LUBCONTACT_BUILD_DIR and of the repository's build/."""
+    found = []
+    for build_dir in filter(None, (os.environ.get("LUBCONTACT_BUILD_DIR"),
+                                   os.path.join(_REPO, "build"))):
+        paths = os.path.join(build_dir, "lubcontact-paths.txt")
+        if os.path.exists(paths):
+            with open(paths) as f:
+                entries = dict(line.strip().split("=", 1) for line in f if "=" in line)
+            found.append(entries.get(key))
+    return found
 
 
 def library_path():
     """Path of liblubcontact.so, or raise FileNotFoundError saying how to build it."""
-    candidates = [os.environ.get("LUBCONTACT_LIB")]
-    if os.environ.get("LUBCONTACT_BUILD_DIR"):
-        candidates.append(_from_build_dir(os.environ["LUBCONTACT_BUILD_DIR"]))
-    candidates.append(_from_build_dir(os.path.join(_REPO, "build")))
+    candidates = [os.environ.get("LUBCONTACT_LIB")] + _from_build_dirs("library")
     candidates.append(ctypes.util.find_library("lubcontact"))
     for path in candidates:
         if path and (os.path.exists(path) or not os.path.isabs(path)):
@@ -47,6 +52,16 @@ def library_path():
     raise FileNotFoundError(
         "liblubcontact.so not found: build it with './lubcontact setup' in the repository, "
         "or set LUBCONTACT_LIB to its path")
+
+
+def launcher_path():
+    """Path of the build's lmp_lubcontact, or raise FileNotFoundError saying how to get it."""
+    for path in _from_build_dirs("launcher") + [shutil.which("lmp_lubcontact")]:
+        if path and os.path.exists(path):
+            return path
+    raise FileNotFoundError(
+        "lmp_lubcontact not found: build it with './lubcontact setup' in the repository and "
+        "set LUBCONTACT_BUILD_DIR to the build folder, or put lmp_lubcontact on PATH")
 
 
 def _load():

@@ -338,7 +338,7 @@ def test_sweep_shapes_fig3():
 
 def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
     table = synthetic_table()
-    monkeypatch.setattr(reversal, "measurements", lambda mean, settings: dict(
+    monkeypatch.setattr(reversal.report, "measurements", lambda mean, settings: dict(
         s_bar=2.0, contact_share=0.6, rep_ratio=0.25, s_l_steady=1.0, **{"s_l_at_1e-4": 1.1},
         s_l_peak=1.5, s_l_peak_strain=1e-3, Zhmin_min=1.2, Zhmin_min_strain=1e-2, h_steady=0.006,
         h_end_rest=0.008, s_end_share=0.9, **{"s_l_at_1e-3": 1.4}))
@@ -457,7 +457,7 @@ def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
             f.write(f"# phase strain s\n1 0.5 {seed}.0\n")
         return seed, out, 0.0
 
-    monkeypatch.setattr(reversal, "run_one", fake_run_one)
+    monkeypatch.setattr(reversal.runner, "run_one", fake_run_one)
     case = dict(key="k", dir=str(d), settings={}, rate=0.01)
     tables = reversal.run_cases([case], realisations=3, jobs=1, resume=True)
     assert sorted(ran) == [2, 3]
@@ -484,7 +484,7 @@ def test_relative_out_is_taken_from_where_the_driver_was_started(tmp_path, monke
             f.write("report\n")
         return report
 
-    monkeypatch.setattr(reversal, "run_figure1", fake_figure1)
+    monkeypatch.setattr(reversal.cli, "run_figure1", fake_figure1)
     monkeypatch.chdir(tmp_path)
     reversal.main(["--out", "results/here"])
     assert seen["out"] == os.path.join(str(tmp_path), "results", "here")

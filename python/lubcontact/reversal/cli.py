@@ -1,0 +1,187 @@
+"""Shear-reversal ensemble driver: run realisations, average, draw, report.
+
+    /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
+                                            [--realisations R] [--jobs J] [--out DIR]
+                                            [--override VAR VALUE] [--no-run | --resume] [--cost]
+
+Each realisation is examples/reversal/in.reversal run by lmp_lubcontact with
+its own seed (its own packing); J of them run at once, one MPI rank each.
+
+--figure 1 (the default): the base case at two shear rates (rate
+independence). Results: DIR/gdot_<rate>/r<seed>.dat (raw), DIR/mean_gdot_<rate>.csv,
+DIR/fig1a_stress.png, fig1b_lubrication.png, fig1c_microstructure.png (Fig. 1),
+DIR/figA1_Z_Ac.png and figA2a_pdf_h.png (appendix), DIR/snapshot_{steady,rest,
+reversed}.png (dump image of realisation 1) and DIR/report.md.
+
+--figure 2a|2b|2c (also --sweep hmin|mu|repulsion) and --figure 3: the sweeps
+of the paper's Figs. 2 and 3 at the scale's fastest rate, one ensemble per
+parameter set of potentials/ness_sun.lubcontact (table SWEEPS). Results:
+DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
+(Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md.
+
+--no-run: no simulations; average, draw and report what an earlier run left
+in DIR (for example after changing the figures, or to add the cost estimate).
+--resume: run only the realisations that have not finished in DIR, then report.
+
+--cost: times examples/reversal/in.cost at the scale's N and fastest rate on
+one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
+with --scale paper it keeps it in results/cost_paper.json, and every later
+Fig. 1 report quotes it.
+"""
+
+import argparse
+import json
+import os
+import time
+
+from . import figures, report, runner
+from .cost import cost_text, measure_cost
+from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, sweep_cases
+
+_REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+COST_FILE = os.path.join(_REPO, "results", "cost_paper.json")
+
+
+def run_ensembles(cases, settings, jobs, outdir, reuse, resume):
+    """Run (or with reuse read) and average every case; returns (means, wall seconds
+    of the runs or None when nothing ran here)."""
+    t0 = time.time()
+    tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume)
+    walls = None if reuse else time.time() - t0
+    return runner.average_cases(cases, tables, outdir), walls
+
+
+def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False):
+    """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path."""
+    rates = sorted(settings["rates"])
+    fastest = rates[-1]
+    cases = [dict(key=f"gdot_{r:g}", settings=settings, rate=r, extra=extra,
+                  dir=os.path.join(out, f"gdot_{r:g}"),
+                  image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
+             for r in rates]
+    means, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
+    seeds = range(1, settings["realisations"] + 1)
+    sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
+                              label=f"St {10 * c['rate']:g}") for c in cases}
+    sources["base"] = dict(sources[f"gdot_{fastest:g}"],
+                           pdf=figures.case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
+    paths = figures.draw(figures.FIG1_PANELS, sources, [c["key"] for c in cases], out)
+    cost = None
+    if os.path.exists(COST_FILE):
+        with open(COST_FILE) as f:
+            cost = json.load(f)
+    by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
+    return report.figure1_report(by_rate, settings, scale, out, paths, walls,
+                                 figures.snapshots(out), cost)
+
+
+def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False):
+    """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path."""
+    rate = max(settings["rates"])
+    fdir = os.path.join(out, f"fig{figure}")
+    cases = []
+    for key, set_name, label, changes in sweep_cases(figure, scale):
+        cases.append(dict(key=key, set=set_name, label=label, changes=changes,
+                          settings=dict(settings, **changes),
+                          rate=rate, extra=list(extra) + ["-var", "set", set_name],
+                          dir=os.path.join(fdir, key)))
+    os.makedirs(fdir, exist_ok=True)
+    means, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume)
+    seeds = range(1, settings["realisations"] + 1)
+    sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
+                              pdf=figures.case_pdfs(c["dir"], seeds)) for c in cases}
+    keys = [c["key"] for c in cases]
+    panels = figures.fig3_panels(keys) if figure == "3" else figures.sweep_panels(figure, keys)
+    paths = figures.draw(panels, sources, keys, out)
+    return report.sweep_report(figure, cases, means, settings, scale, out, paths, walls)
+
+
+def apply_overrides(settings, overrides):
+    """Set the scale settings named in [(key, value)] (rates comma-separated);
+    returns the others as -var arguments for the deck."""
+    extra = []
+    for key, value in overrides:
+        if key == "rates":
+            settings[key] = tuple(float(v) for v in value.split(","))
+        elif key in settings and isinstance(settings[key], bool):
+            if value not in ("yes", "no"):
+                raise SystemExit(f"reversal: --override {key} takes yes or no, not {value}")
+            settings[key] = value == "yes"
+        elif key in settings:
+            settings[key] = type(settings[key])(value)
+        else:
+            extra += ["-var", key, value]
+    return extra
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        epilog="Figures: 1 = Fig. 1(a)-(c) and the appendix (Z, A_c, PDF(h)) at two rates; "
+               "2a/2b/2c = the h_min, mu_p and repulsion sweeps; 3 = large repulsion, full and "
+               "very short rest (and its PDF(h)). Sweeps and Fig. 3 run at the scale's fastest rate.")
+    parser.add_argument("--scale", choices=sorted(SCALES), default="quick")
+    parser.add_argument("--figure", choices=["1"] + sorted(SWEEPS) + ["all"], default=None,
+                        help="what to run (default 1)")
+    parser.add_argument("--sweep", choices=sorted(SWEEP_ALIASES), default=None,
+                        help="the same as --figure 2a (hmin), 2b (mu), 2c (repulsion), 3 (stabilised)")
+    parser.add_argument("--ramp", choices=("yes", "no"), default=None,
+                        help="the rate after reversal follows the strain (default: the "
+                             "scale's; ramp_strain, ramp_floor, ramp_stiffness and post_rate "
+                             "go through --override)")
+    parser.add_argument("--realisations", type=int, default=None,
+                        help="realisations per rate or case (default: the scale's)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="realisations run at once, one core each")
+    parser.add_argument("--out", default=os.path.join(_REPO, "results", "reversal"))
+    parser.add_argument("--override", nargs=2, action="append", default=[],
+                        metavar=("VAR", "VALUE"),
+                        help="a scale setting (N, phi, dt, pre_strain, ...; rates as a comma-separated "
+                             "list) or an extra -var "
+                             "for the deck, e.g. set hmin_1e-2 (sweeps set 'set' themselves)")
+    parser.add_argument("--no-run", action="store_true",
+                        help="run nothing: average, draw and report the output an earlier run "
+                             "with the same settings left in DIR")
+    parser.add_argument("--resume", action="store_true",
+                        help="run only the realisations whose log in DIR does not say they "
+                             "finished (after a failure or an interruption), then report all")
+    parser.add_argument("--cost", action="store_true",
+                        help=f"only time in.cost at the scale's N and fastest rate on one core, "
+                             f"print the core-hour estimate of the scale's protocol and, for the "
+                             f"paper scale, keep it in {os.path.relpath(COST_FILE, _REPO)} for the "
+                             f"report")
+    args = parser.parse_args(argv)
+    args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
+    settings = dict(SCALES[args.scale])
+    if args.realisations:
+        settings["realisations"] = args.realisations
+    if args.ramp:
+        settings["ramp"] = args.ramp == "yes"
+    extra = apply_overrides(settings, args.override)
+    os.makedirs(args.out, exist_ok=True)
+    if args.cost:
+        cost = measure_cost(settings, args.out)
+        print(cost_text(cost))
+        if args.scale == "paper":
+            os.makedirs(os.path.dirname(COST_FILE), exist_ok=True)
+            with open(COST_FILE, "w") as f:
+                json.dump(cost, f, indent=1)
+        return 0
+    figure = args.figure or (SWEEP_ALIASES[args.sweep] if args.sweep else "1")
+    figures_to_run = ["1"] + sorted(SWEEPS) if figure == "all" else [figure]
+    for fig in figures_to_run:
+        ncases = len(settings["rates"]) if fig == "1" else len(sweep_cases(fig, args.scale))
+        print(f"reversal: scale {args.scale}, figure {fig}, {settings['realisations']} realisations "
+              f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
+              f"{args.out}", flush=True)
+        if fig == "1":
+            path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run,
+                               args.resume)
+        else:
+            path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run,
+                             args.resume)
+        print(f"reversal: report {path}")
+        print(open(path).read())
+    return 0
+
+

@@ -1,0 +1,60 @@
+"""The core-hour estimate of a scale's Fig. 1 protocol, from the measured cost
+of one step of in.cost on one core."""
+
+import os
+import re
+import time
+
+from .protocol import protocol_steps
+from .runner import run_deck
+
+
+def core_hours(settings, seconds_per_step, realisations=None):
+    """Core-hours of the scale's Fig. 1 protocol (every rate, R realisations) at a
+    measured cost per step on one core (the rest phase costs as much as shear)."""
+    r = realisations or settings["realisations"]
+    steps = sum(protocol_steps(settings, rate) for rate in settings["rates"])
+    return steps * r * seconds_per_step / 3600.0
+
+
+LOOP_TIME = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def loop_time(log_text):
+    """(seconds, procs, steps, atoms) of the last run in a LAMMPS log."""
+    found = LOOP_TIME.findall(log_text)
+    if not found:
+        raise ValueError("no 'Loop time' line in the log")
+    seconds, procs, steps, atoms = found[-1]
+    return float(seconds), int(procs), int(steps), int(atoms)
+
+
+def measure_cost(settings, outdir, steps=500, warmup=200):
+    """Run in.cost at the scale's N and fastest rate on one core; returns a dict
+    with the measurement and the core-hour estimate."""
+    os.makedirs(outdir, exist_ok=True)
+    log = os.path.join(outdir, "log.cost")
+    rate = max(settings["rates"])
+    run_deck("in.cost", log, ["-var", "N", str(settings["N"]), "-var", "phi", str(settings["phi"]),
+                              "-var", "gdot", str(rate), "-var", "dt", str(settings["dt"]),
+                              "-var", "steps", str(steps), "-var", "warmup", str(warmup)])
+    with open(log) as f:
+        seconds, procs, nsteps, atoms = loop_time(f.read())
+    per_step = seconds / nsteps
+    return dict(N=atoms, procs=procs, steps=nsteps, seconds=seconds, seconds_per_step=per_step,
+                gdot=rate, steps_per_realisation={f"{r:g}": protocol_steps(settings, r)
+                                                  for r in settings["rates"]},
+                realisations=settings["realisations"],
+                core_hours=core_hours(settings, per_step),
+                date=time.strftime("%Y-%m-%d %H:%M"), host=os.uname().nodename)
+
+
+def cost_text(cost):
+    """The core-hour estimate as a sentence, from a measure_cost() result."""
+    steps = ", ".join(f"{n:.3g} steps at gdot {r}" for r, n in cost["steps_per_realisation"].items())
+    return (f"Paper-scale cost: {cost['steps']} steps of in.cost at N = {cost['N']}, gdot "
+            f"{cost['gdot']:g}, on {cost['procs']} core took {cost['seconds']:.2f} s "
+            f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}). "
+            f"One realisation of the protocol is {steps}; "
+            f"{cost['realisations']} realisations per rate make about "
+            f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed).")

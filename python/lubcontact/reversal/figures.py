@@ -1,0 +1,169 @@
+"""The figures as tables, and the one function that draws them.
+
+A panel is (file name, [axes]); an axes is a dict:
+  x: "t" (the paper's gdot t: reversal at 0) or "rev" (strain after reversal, log axis)
+  lines, twin: [(source, column, norm, label, style)] on the left / a right-hand axis;
+    source: a key of the sources, or "each" for one line per source of the order list
+    ({name} in the label is then the source's label); norm: the column whose steady
+    value scales the line, a (source, column) pair, or None for the raw values
+  kind "pdf": the PDF(h) snapshots of source src instead of lines.
+"""
+
+import os
+
+import numpy as np
+
+from .. import analysis
+from .protocol import SWEEPS
+
+STRESS = [("base", "s", "s", "sigma", "-"), ("base", "s_c", "s", "sigma^c", "-"),
+          ("base", "s_l", "s", "sigma^l", "-")]
+FIG1_PANELS = [
+    ("fig1a_stress.png", [
+        dict(x="t", ylabel="stress / steady total", lines=[("each", "s", "s", "sigma, {name}", "-")]
+             + STRESS[1:] + [("base", "P", "P", "P", "--"), ("base", "P_c", "P", "P^c", "--"),
+                             ("base", "P_l", "P", "P^l", "--")]),
+        dict(x="rev", ylabel="stress / steady total", lines=STRESS + [("base", "P_l", "P", "P^l", "--")])]),
+    ("fig1b_lubrication.png", [
+        dict(x="rev", ylabel="stress / steady total",
+             lines=[("base", c, "s", f"sigma^l {n}", "-") for c, n in
+                    (("s_ln", "normal"), ("s_lt", "tangential"), ("s_lo", "opening"), ("s_lc", "closing"))]),
+        dict(x="rev", ylabel="scaled by steady value",
+             lines=[("base", "h", "h", "<h>/<h> steady", "-"), ("base", "Vn", "Vn", "<V_n>/<V_n> steady", "-"),
+                    ("base", "Vt", "Vn", "<V_t>/<V_n> steady", "-")])]),
+    ("fig1c_microstructure.png", [
+        dict(x="t", ylabel="Z_c", lines=[("base", "Zc", None, "Z_c", "-")],
+             twin=[("base", "A_xy", None, "A_12", "-")], twin_ylabel="A_12"),
+        dict(x="rev", ylabel="coordination",
+             lines=[("base", "Zc", None, "Z_c", "-"), ("base", "Zhmin", None, "Z_hmin", "-")])]),
+    ("figA1_Z_Ac.png", [
+        dict(x="t", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
+             twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12"),
+        dict(x="rev", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
+             twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12")]),
+    ("figA2a_pdf_h.png", [dict(kind="pdf", src="base")]),
+]
+
+
+def fig3_panels(keys):
+    """Fig. 3 (a) and (b), one row per case, and the PDF(h) appendix of both."""
+    axes = []
+    for key in keys:
+        lines = [(key, c, "s", label, "-") for c, label in
+                 (("s", "sigma"), ("s_c", "sigma^c"), ("s_l", "sigma^l"), ("s_r", "sigma^r"))]
+        axes += [dict(x="t", ylabel="stress / steady total", title=key, lines=lines),
+                 dict(x="rev", ylabel="stress / steady total", lines=lines),
+                 dict(x="rev", ylabel="<h> / d", lines=[(key, "h", None, "<h>", "-")],
+                      twin=[(key, "Zhmin", None, "Z_hmin", "-")], twin_ylabel="Z_hmin")]
+    return [("fig3_stabilised.png", axes),
+            ("figA2b_pdf_h.png", [dict(kind="pdf", src=key, title=key) for key in keys])]
+
+
+def sweep_panels(figure, keys):
+    """Fig. 2(a), (b) or (c): the sweep's column of every case, against gdot t and strain."""
+    spec = SWEEPS[figure]
+    norm = "s" if spec["norm"] == "own" else ("base", "s")
+    lines = [("each", spec["column"], norm, "{name}", "-")]
+    scale = "own" if spec["norm"] == "own" else "the base case's"
+    ylabel = f"{dict(s='sigma', s_l='sigma^l')[spec['column']]} / {scale} steady sigma"
+    return [(f"fig{figure}_{spec['name']}.png",
+             [dict(x="t", ylabel=ylabel, title=spec["title"], lines=lines),
+              dict(x="rev", ylabel=ylabel, lines=lines)])]
+
+
+def line_data(sources, order, x, line):
+    """[(label, x values, y values)] that one line spec of a panel table draws."""
+    src, column, norm, label, _ = line
+    out = []
+    for key in (order if src == "each" else [src]):
+        table, settings = sources[key]["table"], sources[key]["settings"]
+        y = np.asarray(table[column], dtype=float)
+        if norm is not None:
+            nsrc, ncol = norm if isinstance(norm, tuple) else (key, norm)
+            y = y / analysis.steady_mean(sources[nsrc]["table"], ncol)
+        name = label.format(name=sources[key]["label"])
+        if x == "t":
+            out.append((name, analysis.paper_time(table, settings["pre_strain"],
+                                                  settings["rest_strain"]), y))
+        else:
+            rev = table["phase"] == analysis.PHASE_REVERSED
+            out.append((name, np.asarray(table["strain"])[rev], y[rev]))
+    return out
+
+
+def draw(panels, sources, order, outdir):
+    """Draw table-driven panels (see FIG1_PANELS); returns the PNG paths.
+
+    sources: {key: dict(table=mean, settings=..., label=..., pdf={moment: (centres, pdf)})},
+    order: the keys that "each" runs over."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def plot(ax, x, line):
+        style = line[4]
+        for label, xs, ys in line_data(sources, order, x, line):
+            if x == "t":
+                ax.plot(xs, ys, ls=style, lw=1, label=label)
+            else:
+                ax.semilogx(xs, ys, ls=style, lw=1, label=label)
+
+    paths = []
+    for name, axes_specs in panels:
+        ncol = min(len(axes_specs), 3)
+        nrow = (len(axes_specs) + ncol - 1) // ncol
+        fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
+        for ax, spec in zip(axs.flat, axes_specs):
+            if spec.get("kind") == "pdf":
+                for moment, (centres, pdf) in sources[spec["src"]]["pdf"].items():
+                    ax.plot(centres, pdf, label=moment)
+                ax.set_xlabel("h / d")
+                ax.set_ylabel("PDF(h)")
+            else:
+                for line in spec["lines"]:
+                    plot(ax, spec["x"], line)
+                ax.set_xlabel("gdot t" if spec["x"] == "t" else "strain after reversal")
+                ax.set_ylabel(spec.get("ylabel", ""))
+                if spec["x"] == "t":
+                    ax.axvline(0, color="k", lw=0.5)
+                if spec.get("twin"):
+                    tw = ax.twinx()
+                    tw.set_prop_cycle(color=["tab:brown", "tab:pink", "tab:gray"])
+                    for line in spec["twin"]:
+                        plot(tw, spec["x"], line)
+                    tw.set_ylabel(spec.get("twin_ylabel", ""))
+                    tw.legend(loc="upper right", fontsize=7)
+            if spec.get("title"):
+                ax.set_title(spec["title"], fontsize=9)
+            ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
+        for ax in list(axs.flat)[len(axes_specs):]:
+            ax.set_visible(False)
+        path = os.path.join(outdir, name)
+        fig.tight_layout()
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def mean_pdf(case_dir, label, seeds):
+    """(centres, mean PDF(h)) of the snapshot label over the seeds of a case."""
+    curves = [analysis.pdf_table(os.path.join(case_dir, f"pdf_r{seed}_{label}.dat"))
+              for seed in seeds]
+    return curves[0][0], np.mean([c[1] for c in curves], axis=0)
+
+
+def case_pdfs(case_dir, seeds):
+    """{moment: (centres, mean PDF(h))} of a case, for a "pdf" panel."""
+    return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")}
+
+
+# the dump-image snapshots of realisation 1 (in.reversal's image_prefix)
+SNAPSHOT_MOMENTS = (("steady", "steady state (end of the pre-shear)"), ("rest", "end of the rest"),
+                    ("reversed", "just after reversal (strain 1e-2)"))
+
+
+def snapshots(outdir, prefix="snapshot"):
+    """[(path, moment)] of the snapshots that exist in outdir."""
+    paths = [(os.path.join(outdir, f"{prefix}_{m}.png"), label) for m, label in SNAPSHOT_MOMENTS]
+    return [(path, label) for path, label in paths if os.path.exists(path)]

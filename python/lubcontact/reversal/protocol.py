@@ -1,0 +1,97 @@
+"""The shear-reversal protocol: the scales, the sweeps of Figs. 2 and 3, and
+the steps of one realisation of in.reversal as the deck rounds them."""
+
+# The rate after reversal (in.reversal): ramp, the rate following the strain s
+# since reversal as gdot clamp(s/ramp_strain, ramp_floor, 1); ramp_stiffness,
+# k_n and k_t scaled with it; post_rate, the rate of the whole reversed phase
+# over gdot.
+RAMP_OFF = dict(ramp=False, ramp_strain=0.01, ramp_floor=0.001, ramp_stiffness=False,
+                post_rate=1.0)
+DECK_SWITCHES = ("ramp", "ramp_stiffness")    # yes/no in the deck
+
+# Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
+# paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
+SCALES = {
+    # quick: the settings bench/run accuracy found free (dt 1e-3, k_n 2e4, h_max 0.05, full
+    # lubrication), the budget spent on a low St (0.03, 0.015), and after reversal the rate
+    # ramp, which gives the Stokes-limit transient for 3 % more steps (performance.md)
+    "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
+                  rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
+                  **dict(RAMP_OFF, ramp=True)),
+    "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
+                  rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8,
+                  **RAMP_OFF),
+}
+
+# The sweeps of Figs. 2 and 3: one ensemble per case (parameter set of
+# potentials/ness_sun.lubcontact, label, changed settings), at the scale's
+# fastest rate.  column: what the panel draws; norm: each case scaled by its
+# own steady total stress ("own") or by the base case's ("base").
+# Repulsion: the same sigma_r/sigma_c needs k_rep in proportion to the rate
+# (see the parameter file), hence a list per scale.  Small h_min needs a smaller
+# timestep (squeeze damping at h_min): pair lubcontact estimates the largest
+# stable one as 3.8e-4 for h_min 1e-4 (dt 0.001 blew up at the start of the
+# shear) and 1.1e-3 for 3e-4 (dt 0.001 ran, but to a steady stress a quarter of
+# its neighbours'); both run at about half their estimate.
+SWEEPS = {
+    "2a": dict(name="hmin", title="asperity length scale h_min (in d)", column="s_l",
+               norm="own", xlog=True,
+               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0002}), ("hmin_3e-4", "3e-4", {"dt": 0.0005}),
+                      ("base", "1e-3", {}),
+                      ("hmin_3e-3", "3e-3", {}), ("hmin_1e-2", "1e-2", {})]),
+    "2b": dict(name="mu", title="friction coefficient mu_p", column="s", norm="base", xlog=False,
+               cases=[("mu_0", "0", {}), ("mu_0.1", "0.1", {}), ("base", "0.2", {}),
+                      ("mu_0.5", "0.5", {}), ("mu_1", "1", {})]),
+    "2c": dict(name="repulsion", title="repulsion k_rep", column="s", norm="base", xlog=False,
+               cases={"quick": [("base", "0", {}), ("rep_1e-8", "1e-8", {}),
+                                ("rep_1e-7", "1e-7", {}), ("rep_1e-6", "1e-6", {})],
+                      "paper": [("base", "0", {}), ("rep_1e-8", "1e-8", {}),
+                                ("rep_1e-7", "1e-7", {}), ("rep_1e-6", "1e-6", {})]}),
+    "3": dict(name="stabilised", title="large k_rep: full rest (a), rest 0.01 (b)", column="s",
+              norm="own", xlog=False,
+              cases={"quick": [("rep_1e-6", "full rest", {}),
+                               ("rep_1e-6", "rest 0.01", {"rest_strain": 0.01})],
+                     "paper": [("rep_1e-6", "full rest", {}),
+                               ("rep_1e-6", "rest 0.01", {"rest_strain": 0.01})]}),
+}
+SWEEP_ALIASES = {spec["name"]: fig for fig, spec in SWEEPS.items()}
+
+
+def sweep_cases(figure, scale):
+    """[(key, set, label, settings changes)] of a sweep at a scale; keys are unique."""
+    cases = SWEEPS[figure]["cases"]
+    if isinstance(cases, dict):
+        cases = cases[scale]
+    out = []
+    for set_name, label, changes in cases:
+        key = set_name + "".join(f"_{k}{v:g}" for k, v in sorted(changes.items()))
+        out.append((key, set_name, label, dict(changes)))
+    return out
+
+
+def reversed_rate(settings, strain):
+    """Shear rate over gdot of the interval after reversal that starts at strain
+    (in.reversal's rate_from)."""
+    if not settings["ramp"]:
+        return settings["post_rate"]
+    return settings["post_rate"] * min(1.0, max(settings["ramp_floor"],
+                                                 strain / settings["ramp_strain"]))
+
+
+def protocol_steps(settings, rate):
+    """Timesteps of one realisation of in.reversal at a rate, as the deck rounds them."""
+    per = rate * settings["dt"]
+    n = settings["npoints"]
+    pre = n * round(settings["pre_strain"] / (per * n))
+    rest = n * round(settings["rest_strain"] / (per * n))
+    # the log-spaced points run up to strain 0.1, each interval at its own rate
+    strain, log_part = 0.0, 0
+    for k in range(4 * settings["per_decade"] + 1):
+        f = reversed_rate(settings, strain)
+        steps = round((1e-5 * 10 ** (k / settings["per_decade"]) - strain) / (per * f))
+        if steps > 0:
+            log_part += steps
+            strain += steps * per * f
+    f = settings["post_rate"]
+    post = log_part + n * round((settings["post_strain"] - 0.1) / (per * f * n))
+    return pre + rest + post

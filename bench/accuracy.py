@@ -46,6 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
 from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
+from lubcontact.reversal.protocol import shear_rate  # noqa: E402
 
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
 PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)
@@ -110,7 +111,7 @@ def run_protocol(s, N, seed, workdir):
     with open(deck_path, "w") as f:
         f.write(deck)
     out = os.path.join(workdir, f"{key}_s{seed}.dat")
-    variables = dict(PROTOCOL, N=N, seed=seed, gdot=s["St"] / 10.0, dt=s["dt"], params=params,
+    variables = dict(PROTOCOL, N=N, seed=seed, gdot=shear_rate(s["St"]), dt=s["dt"], params=params,
                      set="bench", out=out, pdf_prefix=os.path.join(workdir, f"pdf_{key}_s{seed}"),
                      ramp="yes" if s["ramp"] else "no")
     args = [lcbench.launcher(), "-in", deck_path, "-log", "none", "-screen", "none", "-nocite"]
@@ -126,7 +127,7 @@ def run_protocol(s, N, seed, workdir):
     if proc.returncode != 0 or "ERROR" in text:
         message = next((l for l in text.splitlines() if "ERROR" in l), f"exit {proc.returncode}")
         return None, wall, message.strip()
-    return metrics(analysis.read_table(out), s["St"] / 10.0), wall, ""
+    return metrics(analysis.read_table(out), shear_rate(s["St"])), wall, ""
 
 
 def metrics(table, gdot):

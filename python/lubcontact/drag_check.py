@@ -23,9 +23,9 @@ import sys
 import numpy as np
 
 from . import analysis, reversal
+from .reversal.protocol import ETA_F, stokes_number
 from . import compare as ensembles
 
-ETA_F = 0.1                 # eta of the parameter set 'base' (potentials/ness_sun.lubcontact)
 PLATEAU = (3e-4, 1e-2)      # strains after reversal over which sigma^l / steady is averaged
 MINIMUM_FROM = 1e-3         # the stress minimum is sought from this strain after reversal on
 
@@ -114,7 +114,7 @@ def main(argv=None):
         key = setting_key(N, rate, dt)
         summaries = {drag: [realisation_summary(t, rate) for t in tables[(key, drag)]]
                      for drag in (0, 1)}
-        lines += report_lines(f"{key} (St {10 * rate:g})", len(summaries[0]),
+        lines += report_lines(f"{key} (St {stokes_number(rate):g})", len(summaries[0]),
                               compare(summaries[0], summaries[1]))
         for drag in (0, 1):
             curves[f"{key}, drag {drag}"] = ensembles.ensemble(

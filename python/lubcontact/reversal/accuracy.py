@@ -3,6 +3,8 @@
 import csv
 import os
 
+from .protocol import stokes_number
+
 _REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 ACCURACY_CSV = os.path.join(_REPO, "bench", "results", "accuracy.csv")
 BASE_SET = dict(kn=2e4, hmax=0.05)    # k_n and h_max of potentials/ness_sun.lubcontact `base`
@@ -17,7 +19,7 @@ def benchmark_accuracy(settings, rates, path=ACCURACY_CSV):
     with open(path) as f:
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     st_knob = "ramp" if settings.get("ramp") else "St"
-    wanted = [("dt", settings["dt"])] + [(st_knob, 10 * r) for r in sorted(rates)] + \
+    wanted = [("dt", settings["dt"])] + [(st_knob, stokes_number(r)) for r in sorted(rates)] + \
         [(k, v) for k, v in BASE_SET.items()]
     out = []
     for knob, value in wanted:

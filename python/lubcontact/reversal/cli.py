@@ -36,7 +36,7 @@ import time
 
 from . import figures, report, runner
 from .cost import cost_text, measure_cost
-from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, sweep_cases
+from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
 _REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 COST_FILE = os.path.join(_REPO, "results", "cost_paper.json")
@@ -62,7 +62,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False):
     means, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
-                              label=f"St {10 * c['rate']:g}") for c in cases}
+                              label=f"St {stokes_number(c['rate']):g}") for c in cases}
     sources["base"] = dict(sources[f"gdot_{fastest:g}"],
                            pdf=figures.case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
     paths = figures.draw(figures.FIG1_PANELS, sources, [c["key"] for c in cases], out)

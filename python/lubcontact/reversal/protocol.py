@@ -1,5 +1,22 @@
-"""The shear-reversal protocol: the scales, the sweeps of Figs. 2 and 3, and
-the steps of one realisation of in.reversal as the deck rounds them."""
+"""The shear-reversal protocol: the scales, the sweeps of Figs. 2 and 3, the
+Stokes number of a shear rate, and the steps of one realisation of in.reversal
+as the deck rounds them."""
+
+# The units of the decks: lengths in d (examples/packing/in.packing), mass
+# density 1, eta_f 0.1 in every parameter set of potentials/ness_sun.lubcontact.
+DENSITY, DIAMETER, ETA_F = 1.0, 1.0, 0.1
+
+
+def stokes_number(rate, density=DENSITY, diameter=DIAMETER, viscosity=ETA_F):
+    """St = rho gdot d^2 / eta_f (physics-notes section 6) of the shear rate gdot;
+    10 gdot in the decks' units."""
+    return rate * (density * diameter ** 2 / viscosity)
+
+
+def shear_rate(stokes, density=DENSITY, diameter=DIAMETER, viscosity=ETA_F):
+    """The shear rate gdot of the Stokes number St (the inverse of stokes_number)."""
+    return stokes / stokes_number(1.0, density, diameter, viscosity)
+
 
 # The rate after reversal (in.reversal): ramp, the rate following the strain s
 # since reversal as gdot clamp(s/ramp_strain, ramp_floor, 1); ramp_stiffness,

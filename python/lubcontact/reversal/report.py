@@ -8,7 +8,7 @@ import numpy as np
 from .. import analysis
 from .accuracy import benchmark_accuracy_text
 from .cost import cost_text
-from .protocol import SWEEPS
+from .protocol import SWEEPS, stokes_number
 
 def ratio(a, b):
     """a / b, with inf (or nan for 0/0) instead of an error when b is 0."""
@@ -75,11 +75,11 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
     peak_ratio = m["s_l_peak"] / m["s_l_steady"]
     lines = [f"# Shear reversal, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = "
-             + ", ".join(f"{10 * r:g}" for r in rates)
+             + ", ".join(f"{stokes_number(r):g}" for r in rates)
              + f", dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot, {settings['realisations']} realisations per rate; "
              f"parameters: potentials/ness_sun.lubcontact `base`. " + wall_text(walls), "",
-             "Numbers below are for St = " + f"{10 * rates[-1]:g}" + " (ensemble mean).", "",
+             f"Numbers below are for St = {stokes_number(rates[-1]):g} (ensemble mean).", "",
              "| shape (physics-notes section 7) | measured | shown? |", "| --- | --- | --- |"]
 
     def row(shape, measured, shown):
@@ -125,10 +125,10 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
         sb_on_a = np.interp(ra["strain"], rb["strain"], sb)
         spread = float(np.max(np.abs(sa[late] - sb_on_a[late]))) if late.any() else float("nan")
         row("rate independence: sigma/sigma_bar collapses", f"max difference {spread:.2f} "
-            f"for strain >= 0.1 between St {10 * rates[0]:g} and {10 * rates[1]:g}", spread < 0.3)
+            f"for strain >= 0.1 between St {stokes_number(rates[0]):g} and {stokes_number(rates[1]):g}", spread < 0.3)
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
     if snapshots:
-        lines += [f"Snapshots (LAMMPS `dump image` of realisation 1 at St {10 * rates[-1]:g}: "
+        lines += [f"Snapshots (LAMMPS `dump image` of realisation 1 at St {stokes_number(rates[-1]):g}: "
                   "spheres at their diameters, coloured by their number of touching neighbours "
                   "from `compute contact/atom`, blue 0, green 2, orange 4, red 6 or more). "
                   "Debian's LAMMPS draws bonds only for molecular atom styles, so the contact "
@@ -148,7 +148,7 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
                    "before 1e-4")
         lines += [f"What the quick scale costs in accuracy against the paper's protocol: "
                   f"N = {settings['N']} instead of 5000 (noise, finite size), St up to "
-                  f"{10 * max(rates):g} instead of < 1e-2 in the pre-shear (inertia; {inertia}), "
+                  f"{stokes_number(max(rates)):g} instead of < 1e-2 in the pre-shear (inertia; {inertia}), "
                   f"a rest of {settings['rest_strain']}/gdot instead of 2/gdot, and "
                   f"{settings['realisations']} realisations per rate instead of 20.", ""]
         text = benchmark_accuracy_text(settings, rates)
@@ -252,7 +252,7 @@ def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, wa
     spec = SWEEPS[figure]
     ms = {c["label"]: measurements(means[c["key"]], c["settings"]) for c in cases}
     lines = [f"# Fig. {figure}: {spec['title']}, scale `{scale}`", "",
-             f"N = {settings['N']}, phi = {settings['phi']}, St = {10 * cases[0]['rate']:g}, "
+             f"N = {settings['N']}, phi = {settings['phi']}, St = {stokes_number(cases[0]['rate']):g}, "
              f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot unless the case says otherwise, "
              f"{settings['realisations']} realisations per case. " + wall_text(walls), "",

@@ -1,5 +1,7 @@
 """The reversal driver as a package: its helpers, its criteria table, and that it installs."""
 
+import os
+
 import pytest
 
 import lubcontact
@@ -35,3 +37,18 @@ def test_every_criterion_cites_the_physics_notes_and_reports_use_its_wording():
     assert [shape for shape, _, _ in report.sweep_shapes("3", ms)] == \
         [report.CRITERIA[n].shape for n in ("full_rest_h_grows", "full_rest_no_surge",
                                              "short_rest_surge")]
+
+
+def test_the_decks_are_package_data_with_the_repositorys_layout(tmp_path, monkeypatch):
+    from conftest import EXAMPLES
+    from lubcontact.reversal import runner
+    deck = runner.deck_dir()
+    for name in ("in.reversal", "in.cost", "point.lmp", "rate.lmp", "snapshot.lmp"):
+        with open(os.path.join(deck, name)) as f, open(os.path.join(EXAMPLES, "reversal", name)) as g:
+            assert f.read() == g.read(), name
+    # the decks' own relative paths
+    assert os.path.exists(os.path.join(deck, "..", "packing", "in.packing"))
+    assert os.path.exists(os.path.join(deck, "..", "..", "potentials", "ness_sun.lubcontact"))
+    monkeypatch.setattr(runner, "DECK_DIR", str(tmp_path))
+    with pytest.raises(FileNotFoundError, match="package data"):
+        runner.deck_dir()

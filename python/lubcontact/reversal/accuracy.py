@@ -1,12 +1,13 @@
-"""What bench/run accuracy measured for the settings of a run, for its report."""
+"""What bench/run accuracy measured for the settings of a run, for its report
+(bench/results/accuracy.csv, shipped as the package's data/accuracy.csv)."""
 
 import csv
 import os
 
 from .protocol import stokes_number
+from .runner import DATA_DIR
 
-_REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-ACCURACY_CSV = os.path.join(_REPO, "bench", "results", "accuracy.csv")
+ACCURACY_CSV = os.path.join(DATA_DIR, "accuracy.csv")
 BASE_SET = dict(kn=2e4, hmax=0.05)    # k_n and h_max of potentials/ness_sun.lubcontact `base`
 
 

@@ -4,8 +4,11 @@
                                             [--realisations R] [--jobs J] [--out DIR]
                                             [--override VAR VALUE] [--no-run | --resume] [--cost]
 
-Each realisation is examples/reversal/in.reversal run by lmp_lubcontact with
-its own seed (its own packing); J of them run at once, one MPI rank each.
+Each realisation is in.reversal (examples/reversal/, shipped with the package)
+run by lmp_lubcontact with its own seed (its own packing); J of them run at
+once, one MPI rank each. lmp_lubcontact is the build's (LUBCONTACT_BUILD_DIR,
+see lubcontact.launcher_path()). DIR: --out, default results/reversal in the
+folder the driver is started from.
 
 --figure 1 (the default): the base case at two shear rates (rate
 independence). Results: DIR/gdot_<rate>/r<seed>.dat (raw), DIR/mean_gdot_<rate>.csv,
@@ -23,23 +26,21 @@ DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
 in DIR (for example after changing the figures, or to add the cost estimate).
 --resume: run only the realisations that have not finished in DIR, then report.
 
---cost: times examples/reversal/in.cost at the scale's N and fastest rate on
-one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
-with --scale paper it keeps it in results/cost_paper.json, and every later
-Fig. 1 report quotes it.
+--cost: times in.cost (examples/reversal/) at the scale's N and fastest rate
+on one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
+with --scale paper it keeps it in --cost-file (default: cost_paper.json in
+DIR's parent folder), and every later Fig. 1 report that finds it there quotes it.
 """
 
 import argparse
 import json
 import os
+import sys
 import time
 
 from . import figures, report, runner
 from .cost import cost_text, measure_cost
 from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
-
-_REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-COST_FILE = os.path.join(_REPO, "results", "cost_paper.json")
 
 
 def run_ensembles(cases, settings, jobs, outdir, reuse, resume):
@@ -51,8 +52,15 @@ def run_ensembles(cases, settings, jobs, outdir, reuse, resume):
     return runner.average_cases(cases, tables, outdir), walls
 
 
-def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False):
-    """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path."""
+def cost_file(out, path=None):
+    """The paper-scale cost estimate's file: path, or cost_paper.json in out's parent."""
+    return path or os.path.join(os.path.dirname(out), "cost_paper.json")
+
+
+def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, cost_path=None):
+    """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path.
+
+    cost_path: the --cost estimate the report quotes (default: cost_file(out))."""
     rates = sorted(settings["rates"])
     fastest = rates[-1]
     cases = [dict(key=f"gdot_{r:g}", settings=settings, rate=r, extra=extra,
@@ -67,8 +75,8 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False):
                            pdf=figures.case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
     paths = figures.draw(figures.FIG1_PANELS, sources, [c["key"] for c in cases], out)
     cost = None
-    if os.path.exists(COST_FILE):
-        with open(COST_FILE) as f:
+    if os.path.exists(cost_file(out, cost_path)):
+        with open(cost_file(out, cost_path)) as f:
             cost = json.load(f)
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
@@ -115,7 +123,9 @@ def apply_overrides(settings, overrides):
 
 
 def main(argv=None):
+    prog = os.path.basename(sys.argv[0])    # the console script, or python3 -m
     parser = argparse.ArgumentParser(
+        prog="python3 -m lubcontact.reversal" if prog == "__main__.py" else prog,
         description=__doc__.split("\n\n")[0],
         epilog="Figures: 1 = Fig. 1(a)-(c) and the appendix (Z, A_c, PDF(h)) at two rates; "
                "2a/2b/2c = the h_min, mu_p and repulsion sweeps; 3 = large repulsion, full and "
@@ -133,7 +143,8 @@ def main(argv=None):
                         help="realisations per rate or case (default: the scale's)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                         help="realisations run at once, one core each")
-    parser.add_argument("--out", default=os.path.join(_REPO, "results", "reversal"))
+    parser.add_argument("--out", default=os.path.join("results", "reversal"), metavar="DIR",
+                        help="output folder (default: results/reversal here)")
     parser.add_argument("--override", nargs=2, action="append", default=[],
                         metavar=("VAR", "VALUE"),
                         help="a scale setting (N, phi, dt, pre_strain, ...; rates as a comma-separated "
@@ -146,10 +157,12 @@ def main(argv=None):
                         help="run only the realisations whose log in DIR does not say they "
                              "finished (after a failure or an interruption), then report all")
     parser.add_argument("--cost", action="store_true",
-                        help=f"only time in.cost at the scale's N and fastest rate on one core, "
-                             f"print the core-hour estimate of the scale's protocol and, for the "
-                             f"paper scale, keep it in {os.path.relpath(COST_FILE, _REPO)} for the "
-                             f"report")
+                        help="only time in.cost at the scale's N and fastest rate on one core, "
+                             "print the core-hour estimate of the scale's protocol and, for the "
+                             "paper scale, keep it in FILE of --cost-file for the report")
+    parser.add_argument("--cost-file", default=None, metavar="FILE",
+                        help="the paper-scale cost estimate that --cost writes and Fig. 1 "
+                             "reports quote (default: cost_paper.json in DIR's parent folder)")
     args = parser.parse_args(argv)
     args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
     settings = dict(SCALES[args.scale])
@@ -163,8 +176,9 @@ def main(argv=None):
         cost = measure_cost(settings, args.out)
         print(cost_text(cost))
         if args.scale == "paper":
-            os.makedirs(os.path.dirname(COST_FILE), exist_ok=True)
-            with open(COST_FILE, "w") as f:
+            path = cost_file(args.out, args.cost_file)
+            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+            with open(path, "w") as f:
                 json.dump(cost, f, indent=1)
         return 0
     figure = args.figure or (SWEEP_ALIASES[args.sweep] if args.sweep else "1")
@@ -176,7 +190,7 @@ def main(argv=None):
               f"{args.out}", flush=True)
         if fig == "1":
             path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run,
-                               args.resume)
+                               args.resume, args.cost_file)
         else:
             path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run,
                              args.resume)

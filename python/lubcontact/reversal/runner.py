@@ -5,6 +5,12 @@ output folder), extra (-var words for the deck) and optionally image_prefix
 (the dump-image snapshots of seed 1).  Realisation <seed> of a case writes
 dir/r<seed>.dat, its log dir/log.r<seed> and its PDF(h) snapshots
 dir/pdf_r<seed>_{steady,rest,reversed}.dat.
+
+The decks are the package's data: data/examples/reversal/ (in.reversal,
+in.cost and what they include), data/examples/packing/in.packing and
+data/potentials/ness_sun.lubcontact, laid out as in the repository so that
+the decks' relative paths hold (in the repository they are links to
+examples/ and potentials/; an installed package holds copies).
 """
 
 import concurrent.futures
@@ -17,15 +23,27 @@ from .. import analysis
 from .. import launcher_path as launcher
 from .protocol import DECK_SWITCHES
 
-_REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-DECK_DIR = os.path.join(_REPO, "examples", "reversal")
+DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+DECK_DIR = os.path.join(DATA_DIR, "examples", "reversal")
+
+
+def deck_dir():
+    """The folder of in.reversal and in.cost, or FileNotFoundError saying what is missing."""
+    for path in (os.path.join(DECK_DIR, "in.reversal"),
+                 os.path.join(DECK_DIR, "..", "packing", "in.packing"),
+                 os.path.join(DATA_DIR, "potentials", "ness_sun.lubcontact")):
+        if not os.path.exists(path):
+            raise FileNotFoundError(
+                f"{os.path.normpath(path)} not found: lubcontact.reversal needs its decks, "
+                f"the package data in {DATA_DIR} (reinstall the package from the repository)")
+    return DECK_DIR
 
 
 def run_deck(deck, log, words):
     """Run a deck of the reversal folder (in.reversal, in.cost) there, logging to
     log; words: more command-line words, e.g. -var NAME VALUE."""
     args = [launcher(), "-in", deck, "-log", log, "-screen", "none", "-nocite"] + list(words)
-    subprocess.run(args, cwd=DECK_DIR, check=True)
+    subprocess.run(args, cwd=deck_dir(), check=True)
 
 
 def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):

@@ -52,3 +52,43 @@ def test_the_decks_are_package_data_with_the_repositorys_layout(tmp_path, monkey
     monkeypatch.setattr(runner, "DECK_DIR", str(tmp_path))
     with pytest.raises(FileNotFoundError, match="package data"):
         runner.deck_dir()
+
+
+def test_pip_installs_the_driver_with_its_decks(tmp_path):
+    """pip (Debian's, no index, no build isolation) installs the package from a copy
+    of the repository into a --target folder, whose module and console script then
+    run without the repository's python/ on the path."""
+    import shutil
+    import subprocess
+    import sys
+    from conftest import REPO
+    source, target = tmp_path / "source", tmp_path / "site"
+    def ignore(folder, names):
+        skip = {".git", "__pycache__", "accuracy-runs"}
+        if os.path.samefile(folder, REPO):      # the builds and the results of runs
+            skip |= {n for n in names if n.startswith("build") or n == "results"}
+        return skip & set(names)
+
+    shutil.copytree(REPO, source, symlinks=True, ignore=ignore)
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-build-isolation", "--no-deps",
+                    "--no-index", "--no-cache-dir", "--disable-pip-version-check", "--quiet",
+                    "--target", str(target), str(source)], check=True)
+    # the repository's python/ off the path; the rest (another LAMMPS's module) kept
+    ours = os.path.realpath(os.path.join(REPO, "python"))
+    kept = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep)
+            if p and os.path.realpath(p) != ours]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(target)] + kept))
+    where = subprocess.run(
+        [sys.executable, "-c", "import lubcontact.reversal.runner as r; print(r.deck_dir())"],
+        cwd=tmp_path, env=env, check=True, capture_output=True, text=True).stdout.strip()
+    assert where.startswith(str(target))
+    for name in ("in.reversal", "in.cost", "../packing/in.packing",
+                 "../../potentials/ness_sun.lubcontact", "../../accuracy.csv"):
+        path = os.path.join(where, name)
+        assert os.path.isfile(path) and not os.path.islink(path), name
+    for command in ([sys.executable, "-m", "lubcontact.reversal", "--help"],
+                    [str(target / "bin" / "lubcontact-reversal"), "--help"]):
+        out = subprocess.run(command, cwd=tmp_path, env=env, check=True, capture_output=True,
+                             text=True).stdout
+        for word in ("--figure", "--scale", "--out", "--cost-file"):
+            assert word in out, (command, word)

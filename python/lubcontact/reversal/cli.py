@@ -74,9 +74,9 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
     sources["base"] = dict(sources[f"gdot_{fastest:g}"],
                            pdf=figures.case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
     paths = figures.draw(figures.FIG1_PANELS, sources, [c["key"] for c in cases], out)
-    cost = None
-    if os.path.exists(cost_file(out, cost_path)):
-        with open(cost_file(out, cost_path)) as f:
+    cost, path = None, cost_file(out, cost_path)
+    if os.path.exists(path):
+        with open(path) as f:
             cost = json.load(f)
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,

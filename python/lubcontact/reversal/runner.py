@@ -28,10 +28,11 @@ DECK_DIR = os.path.join(DATA_DIR, "examples", "reversal")
 
 
 def deck_dir():
-    """The folder of in.reversal and in.cost, or FileNotFoundError saying what is missing."""
+    """The folder of in.reversal and in.cost, or FileNotFoundError saying what is missing
+    (the decks' relative paths: ../packing/in.packing, ../../potentials/ness_sun.lubcontact)."""
     for path in (os.path.join(DECK_DIR, "in.reversal"),
                  os.path.join(DECK_DIR, "..", "packing", "in.packing"),
-                 os.path.join(DATA_DIR, "potentials", "ness_sun.lubcontact")):
+                 os.path.join(DECK_DIR, "..", "..", "potentials", "ness_sun.lubcontact")):
         if not os.path.exists(path):
             raise FileNotFoundError(
                 f"{os.path.normpath(path)} not found: lubcontact.reversal needs its decks, "

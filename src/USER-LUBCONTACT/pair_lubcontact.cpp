@@ -682,7 +682,8 @@ double PairLubContact::init_one(int i, int j)
   double values[NCOEFF];
   for (int k = 0; k < NCOEFF; k++) {
     const double a = type_coeff[k][i][i], b = type_coeff[k][j][j];
-    if (setflag[i][j] == 0) type_coeff[k][i][j] = coeff_geometric_mean[k] ? std::sqrt(a * b) : 0.5 * (a + b);
+    if (setflag[i][j] == 0)    // mixed anew at every init, so that fix adapt of I I carries over
+      type_coeff[k][i][j] = coeff_geometric_mean[k] ? std::sqrt(a * b) : 0.5 * (a + b);
     values[k] = type_coeff[k][i][j];
   }
   set_coeff(j, i, values);

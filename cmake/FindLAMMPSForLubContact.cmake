@@ -8,8 +8,7 @@
 #   LAMMPS_SIZES       smallbig (LAMMPS default), bigbig or smallsmall
 # Outputs: LAMMPS_SIZE_DEFINE, LAMMPS_VERSION_STRING, LAMMPS_VERSION_NUMBER,
 #          LAMMPS_EXECUTABLE (may be NOTFOUND), LAMMPS_PYTHON_DIR (may be empty);
-#          raises CMAKE_CXX_STANDARD to 17 for headers that want it;
-#          fails unless Eigen 3 is found.
+#          raises CMAKE_CXX_STANDARD to 17 for headers that want it.
 
 if(DEFINED ENV{XDG_CACHE_HOME})
   set(_lubcontact_cache "$ENV{XDG_CACHE_HOME}/lubcontact")
@@ -99,7 +98,3 @@ endif()
 set(LAMMPS_PYTHON_DIR "${_python_default}" CACHE PATH
     "folder holding the 'lammps' Python module of LAMMPS_LIBRARY (empty: the system's)")
 
-find_package(Eigen3 3.3 NO_MODULE)
-if(NOT Eigen3_FOUND)
-  message(FATAL_ERROR "Eigen 3 not found (compute lubcontact/micro uses it): apt-get install libeigen3-dev")
-endif()

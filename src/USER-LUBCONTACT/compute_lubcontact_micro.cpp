@@ -7,10 +7,9 @@
 #include "error.h"
 #include "lubcontact_checks.h"
 #include "group.h"
+#include "math_eigen.h"
 #include "memory.h"
 #include "update.h"
-
-#include <Eigen/Eigenvalues>
 
 #include <climits>
 #include <cmath>
@@ -135,14 +134,15 @@ void ComputeLubContactMicro::compute_vector()
   vector[N_OPENING] = total[S_OPEN];
   vector[N_CLOSING] = total[S_CLOSE];
 
-  Eigen::Matrix3d fabric;
   const double *a = &vector[FABRIC];
-  fabric << a[0], a[3], a[4], a[3], a[1], a[5], a[4], a[5], a[2];
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(fabric);
-  // Eigen sorts ascending; report largest first
-  for (int k = 0; k < 3; k++) vector[FABRIC_PRINCIPAL + k] = solver.eigenvalues()[2 - k];
-  const Eigen::Vector3d major = solver.eigenvectors().col(2);
-  double angle = std::atan2(major[1], major[0]) * 180.0 / LubContact::PI;
+  const double fabric[3][3] = {{a[0], a[3], a[4]}, {a[3], a[1], a[5]}, {a[4], a[5], a[2]}};
+  double principal[3], axes[3][3];
+  // LAMMPS's Jacobi solver: eigenvalues largest first (its default order in
+  // every release), eigenvector k in column k
+  if (MathEigen::jacobi3(fabric, principal, axes) != 0)
+    error->all(FLERR, "{}: the eigen-decomposition of the fabric tensor did not converge", WHERE);
+  for (int k = 0; k < 3; k++) vector[FABRIC_PRINCIPAL + k] = principal[k];
+  double angle = std::atan2(axes[1][0], axes[0][0]) * 180.0 / LubContact::PI;
   // an axis, not a direction: fold into (-90, 90]
   if (angle > 90.0) angle -= 180.0;
   if (angle <= -90.0) angle += 180.0;

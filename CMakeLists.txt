@@ -48,7 +48,9 @@ target_compile_options(lubcontact PRIVATE -fno-math-errno)
 target_compile_options(lubcontact PRIVATE ${LUBCONTACT_ARCH_FLAGS})
 # no MPI C++ bindings, as LAMMPS builds
 target_compile_definitions(lubcontact PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
-target_link_libraries(lubcontact PRIVATE Eigen3::Eigen)
+# lubcontact_register.cpp (lubcontact_register(), lammpsplugin_init()) is
+# compiled only here; dropped into a LAMMPS source tree it compiles to nothing
+target_compile_definitions(lubcontact PRIVATE LUBCONTACT_LIBRARY_BUILD)
 
 add_executable(lmp_lubcontact src/launcher/main.cpp)
 target_link_libraries(lmp_lubcontact PRIVATE lubcontact)

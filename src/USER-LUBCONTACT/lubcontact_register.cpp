@@ -3,11 +3,18 @@
 
    lubcontact_register(lmp)   for launchers and Python (ctypes)
    lammpsplugin_init(...)     for 'plugin load' in a LAMMPS with PLUGIN
+
+   Compiled only into liblubcontact.so, whose CMake defines
+   LUBCONTACT_LIBRARY_BUILD.  Dropped into a LAMMPS source tree, this file
+   compiles to nothing: LAMMPS's own style headers register the styles there,
+   and an lmp must not export a plugin entry point of its own.
 ------------------------------------------------------------------------- */
+
+#ifdef LUBCONTACT_LIBRARY_BUILD
 
 #include "lubcontact_register.h"
 
-#include "style_lubcontact.h"
+#include "lubcontact_styles.h"
 
 #include "force.h"
 #include "lammps.h"
@@ -93,3 +100,5 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 #undef LUBCONTACT_PLUGIN_COMPUTE
 #undef LUBCONTACT_PLUGIN_FIX
 }
+
+#endif    // LUBCONTACT_LIBRARY_BUILD

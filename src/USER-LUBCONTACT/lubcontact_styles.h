@@ -1,9 +1,11 @@
 /* -*- c++ -*- ----------------------------------------------------------
    LubContact package: every style of the package, one line each.
 
-   Each header also carries LAMMPS's own PairStyle()/ComputeStyle()/FixStyle() line, so
-   the folder can be dropped into a LAMMPS source tree; this list serves the
-   runtime registration (lubcontact_register, lammpsplugin_init).
+   Each header also carries LAMMPS's own PairStyle()/ComputeStyle()/FixStyle()
+   line, which registers the style when the folder is dropped into a LAMMPS
+   source tree; this list serves the runtime registration of liblubcontact.so
+   (lubcontact_register, lammpsplugin_init).  Not named style_*.h: LAMMPS's
+   CMake takes such a file in its src/ for a leftover of its make build.
 ------------------------------------------------------------------------- */
 
 #ifndef LUBCONTACT_STYLE_LIST_H

@@ -2,10 +2,14 @@
    LubContact package: the LAMMPS API differences between the releases the
    package is built against, so that the styles' code reads the same for all.
 
-   Tested with 29Sep2021 (Debian 12's liblammps) and 4Feb2025.  The build
-   passes LUBCONTACT_LAMMPS_VERSION (YYYYMMDD of the LAMMPS it compiles
-   against, from the configure probe); without it (the folder dropped into a
-   LAMMPS source tree) the current API is assumed.
+   Tested with 29Sep2021 (Debian 12's liblammps) and 4Feb2025.  The
+   package's CMake passes LUBCONTACT_LAMMPS_VERSION (YYYYMMDD of the LAMMPS
+   it compiles against, from the configure probe).  LAMMPS itself has no
+   numeric version macro to fall back on (version.h of both releases defines
+   only the string LAMMPS_VERSION, e.g. "4 Feb 2025"), so without it (the
+   folder dropped into a LAMMPS source tree) the current API is assumed; for a
+   tree older than 24Mar2022 add -DLUBCONTACT_LAMMPS_VERSION=<YYYYMMDD> to its
+   compiler flags.
 
    What differs, and where it is handled:
    - neighbour list requests (24Mar2022): neighbor->request() plus writing

@@ -32,6 +32,10 @@ namespace LubContact {
 
 enum class Lubrication : int { None = 0, Squeeze = 1, Full = 2 };
 enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
+// The O(ln) terms of the squeeze and shear series: the paper's (each side's
+// own logarithm, the two sides averaged) or Jeffrey & Onishi's (a factor
+// beta in the squeeze term, one logarithm of (a_i + a_j) / (2 h)).
+enum class Series : int { Paper = 0, JeffreyOnishi = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
 
@@ -130,16 +134,21 @@ using Resistance = ResistanceOf<double>;
 
 /* That mean, multiplied out in the two radii a_1 <= a_2 (s = a_1 + a_2,
    L_k = ln(a_k / h)), is a few h-independent coefficients:
-     squeeze = c_sq / h + c_sq1 L_1 + c_sq2 L_2 + c_sqh h (L_1 + L_2)
-     shear   = (c_sh + c_shh h) (L_1 + L_2)
+     squeeze = c_sq / h + c_sq1 L_a + c_sq2 L_b + c_sqh h (L_a + L_b)
+     shear   = (c_sh + c_shh h) (L_a + L_b)
      pump    = (c_pu1 + c_pu1h h) L_1 + (c_pu2 + c_pu2h h) L_2
-   so a pair costs one logarithm and one division.  The radii are put in a
+   with L_a, L_b = L_1, L_2 for the paper's series; for Jeffrey & Onishi's
+   both are L_m = ln(s / (2 h)) and c_sq1 = c_sq2, since then each series
+   is the same from either sphere's side (a_i g(beta) = a_j g(1/beta)).
+   So a pair costs one logarithm and one division.  The radii are put in a
    fixed order first, so swapping i and j gives bitwise the same numbers.
-   The unit tests hold these to the one-sided series above.               */
+   The unit tests hold these to the one-sided series above and to Jeffrey &
+   Onishi's forms.                                                         */
 struct ResistanceCoefficients {
   double a1 = -1.0, a2 = -1.0;    // the radii they belong to (a1 <= a2)
   PumpForm form = PumpForm::Seed;
-  double log_p = 0.0, l_diff = 0.0;    // ln(a1 a2), ln(a1 / a2)
+  Series series = Series::Paper;
+  double log_a1 = 0.0, log_a2 = 0.0, log_mean = 0.0;    // ln a1, ln a2, ln(s / 2)
   double sq = 0.0, sq1 = 0.0, sq2 = 0.0, sqh = 0.0;
   double sh = 0.0, shh = 0.0;
   double pu1 = 0.0, pu1h = 0.0, pu2 = 0.0, pu2h = 0.0;
@@ -220,28 +229,31 @@ template <class T> inline T log_positive(T x)
   return e * 0.69314718055994530942 + s * series;
 }
 
-inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form)
+inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form,
+                                                      Series series = Series::Paper)
 {
   ResistanceCoefficients c;
   const double a1 = (ai < aj) ? ai : aj, a2 = (ai < aj) ? aj : ai;
   c.a1 = a1;
   c.a2 = a2;
   c.form = form;
+  c.series = series;
   const double p = a1 * a2, q = a1 * a1 + a2 * a2;
   const double s_inv = 1.0 / (a1 + a2);
   const double s2_inv = s_inv * s_inv, s3_inv = s2_inv * s_inv, s4_inv = s2_inv * s2_inv;
   // the pair loop recomputes these whenever a type pair's radii change (one
-  // type with several sizes): the inlined logarithm, and no division for l_diff
-  const double log_a1 = log_positive(a1), log_a2 = log_positive(a2);
-  c.log_p = log_a1 + log_a2;
-  c.l_diff = log_a1 - log_a2;
+  // type with several sizes): the inlined logarithm
+  c.log_a1 = log_positive(a1);
+  c.log_a2 = log_positive(a2);
+  c.log_mean = log_positive(0.5 * (a1 + a2));
 
   // squeeze: a1^2 a2^2 / (s^2 h) + P2 (a1^2 L1 + a2^2 L2) / (10 s^3) + P4 h (L1 + L2) / (42 s^4)
   const double p2 = q + 7.0 * p;
   const double p4 = q * q + 18.0 * p * q - 31.0 * p * p;
+  // (Jeffrey & Onishi: the O(ln) term a1 a2 P2 L_m / (5 s^3), the same from both sides)
   c.sq = p * p * s2_inv;
-  c.sq1 = 0.1 * p2 * a1 * a1 * s3_inv;
-  c.sq2 = 0.1 * p2 * a2 * a2 * s3_inv;
+  c.sq1 = 0.1 * p2 * (series == Series::Paper ? a1 * a1 : p) * s3_inv;
+  c.sq2 = 0.1 * p2 * (series == Series::Paper ? a2 * a2 : p) * s3_inv;
   c.sqh = p4 * s4_inv / 42.0;
 
   // shear: 2 a1 a2 (2 q + p) (L1 + L2) / (15 s^3) + 2 P4' h (L1 + L2) / (375 s^4)
@@ -275,11 +287,13 @@ inline ResistanceOf<T> evaluate_resistance(const ResistanceCoefficients &c, T h_
   ResistanceOf<T> r;
   if (level == Lubrication::None) return r;
   const T h = h_eff;
-  const T l_sum = c.log_p - 2.0 * log_positive(h_eff);    // L_1 + L_2
-  const T l1 = 0.5 * (l_sum + c.l_diff), l2 = 0.5 * (l_sum - c.l_diff);
-  r.squeeze = c.sq * h_inv + c.sq1 * l1 + c.sq2 * l2 + c.sqh * h * l_sum;
+  const T log_h = log_positive(h_eff);
+  const T l1 = c.log_a1 - log_h, l2 = c.log_a2 - log_h;    // L_1, L_2
+  const bool one_log = (c.series == Series::JeffreyOnishi);
+  const T la = one_log ? c.log_mean - log_h : l1, lb = one_log ? la : l2;
+  r.squeeze = c.sq * h_inv + c.sq1 * la + c.sq2 * lb + c.sqh * h * (la + lb);
   if (level == Lubrication::Squeeze) return r;
-  r.shear = (c.sh + c.shh * h) * l_sum;
+  r.shear = (c.sh + c.shh * h) * (la + lb);
   r.pump = (c.pu1 + c.pu1h * h) * l1 + (c.pu2 + c.pu2h * h) * l2;
   return r;
 }
@@ -291,9 +305,9 @@ inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_
 }
 
 inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubrication level,
-                                  PumpForm form)
+                                  PumpForm form, Series series = Series::Paper)
 {
-  return evaluate_resistance(resistance_coefficients(ai, aj, form), h_eff, level);
+  return evaluate_resistance(resistance_coefficients(ai, aj, form, series), h_eff, level);
 }
 
 /* ---- kinematics and frictional contact ---- */
@@ -443,6 +457,7 @@ struct PairModel {
 struct PairStep {
   Lubrication level;
   PumpForm form;
+  Series series;
   double overlap_limit;    // fraction of the smaller diameter
   double dt;               // for the history's increment
   bool update_history;     // false while LAMMPS sets up a run (and in single())
@@ -456,7 +471,8 @@ inline void set_coefficients(PairModel &m, const PairCoefficients &c, const Pair
   m.pi_eta = PI * c.eta;
   m.inv_hmin = 1.0 / c.hmin;
   m.overlap_max = step.overlap_limit * 2.0 * (m.ai < m.aj ? m.ai : m.aj);
-  if (m.resistance.form != step.form) m.ai = m.aj = -1.0;    // recomputed at set_radii
+  // recomputed at set_radii for another form or series (pair_style given again)
+  if (m.resistance.form != step.form || m.resistance.series != step.series) m.ai = m.aj = -1.0;
 }
 
 // ... and its radii; the resistance coefficients only change with them.
@@ -465,7 +481,7 @@ inline void set_radii(PairModel &m, double ai, double aj, const PairStep &step)
   if (ai == m.ai && aj == m.aj) return;
   m.ai = ai;
   m.aj = aj;
-  m.resistance = resistance_coefficients(ai, aj, step.form);
+  m.resistance = resistance_coefficients(ai, aj, step.form, step.series);
   m.overlap_max = step.overlap_limit * 2.0 * (ai < aj ? ai : aj);
 }
 

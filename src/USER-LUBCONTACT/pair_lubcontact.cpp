@@ -38,6 +38,7 @@ static constexpr double ACCURATE_FRACTION = 0.5;
 using LubContact::dot3;
 using LubContact::Lubrication;
 using LubContact::PumpForm;
+using LubContact::Series;
 
 namespace {
 // Order of the per-type-pair coefficients, in pair_coeff and in potential files.
@@ -72,6 +73,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
 
   lubrication = Lubrication::Full;
   pump_form = PumpForm::Seed;
+  series = Series::Paper;
   overlap_limit = 0.1;
   estimate_flag = 1;
   kernel = Kernel::Auto;
@@ -263,7 +265,7 @@ LubContact::PairStep PairLubContact::pass_settings() const
 {
   // no history increments while LAMMPS sets up a run (forces are then
   // recomputed at the same positions)
-  return {lubrication, pump_form, overlap_limit, dt, update->setupflag == 0};
+  return {lubrication, pump_form, series, overlap_limit, dt, update->setupflag == 0};
 }
 
 /* ---------------------------------------------------------------------- */
@@ -364,6 +366,14 @@ void PairLubContact::settings(int narg, char **arg)
         pump_form = PumpForm::KimKarrila;
       else
         error->all(FLERR, "pair_style lubcontact: pump must be seed or kim/karrila, not {}", value);
+    } else if (key == "series") {
+      if (value == "paper")
+        series = Series::Paper;
+      else if (value == "jeffrey/onishi")
+        series = Series::JeffreyOnishi;
+      else
+        error->all(FLERR, "pair_style lubcontact: series must be paper or jeffrey/onishi, not {}",
+                   value);
     } else if (key == "overlap_limit") {
       overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
                                                    "overlap_limit", value,
@@ -385,7 +395,7 @@ void PairLubContact::settings(int narg, char **arg)
       estimate_flag = (value == "yes") ? 1 : 0;
     } else {
       error->all(FLERR,
-                 "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, "
+                 "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "
                  "overlap_limit, kernel or estimate)", key);
     }
     iarg += 2;
@@ -722,7 +732,7 @@ void PairLubContact::estimate_stable_timestep()
       const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
       const PairCoefficients c = coefficients(i, j);
-      const Resistance res = pair_resistance(ai, aj, c.hmin, lubrication, pump_form);
+      const Resistance res = pair_resistance(ai, aj, c.hmin, lubrication, pump_form, series);
       const double meff = mi * mj / (mi + mj);
       const double six_pi_eta = 6.0 * PI * c.eta;
       const double hm = c.hmin;
@@ -776,23 +786,25 @@ void PairLubContact::estimate_stable_timestep()
 
 void PairLubContact::write_restart_settings(FILE *fp)
 {
-  const int level_and_form[2] = {static_cast<int>(lubrication), static_cast<int>(pump_form)};
-  fwrite(level_and_form, sizeof(int), 2, fp);
+  const int forms[3] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
+                        static_cast<int>(series)};
+  fwrite(forms, sizeof(int), 3, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
   fwrite(&estimate_flag, sizeof(int), 1, fp);
 }
 
 void PairLubContact::read_restart_settings(FILE *fp)
 {
-  int level_and_form[2];
+  int forms[3];
   if (comm->me == 0) {
-    utils::sfread(FLERR, level_and_form, sizeof(int), 2, fp, nullptr, error);
+    utils::sfread(FLERR, forms, sizeof(int), 3, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &estimate_flag, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(level_and_form, 2, MPI_INT, 0, world);
-  lubrication = static_cast<Lubrication>(level_and_form[0]);
-  pump_form = static_cast<PumpForm>(level_and_form[1]);
+  MPI_Bcast(forms, 3, MPI_INT, 0, world);
+  lubrication = static_cast<Lubrication>(forms[0]);
+  pump_form = static_cast<PumpForm>(forms[1]);
+  series = static_cast<Series>(forms[2]);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&estimate_flag, 1, MPI_INT, 0, world);
 }

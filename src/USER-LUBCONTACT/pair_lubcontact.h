@@ -95,6 +95,7 @@ class PairLubContact : public Pair {
   // settings
   LubContact::Lubrication lubrication;
   LubContact::PumpForm pump_form;
+  LubContact::Series series;
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last

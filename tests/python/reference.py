@@ -52,17 +52,37 @@ def a_pump(beta, xi, form="seed"):
             + 2 * (8 + 6 * beta + 33 * beta**2) / (125 * (1 + beta)**2) * xi * L)
 
 
-def resistances(ai, aj, h_eff, level="full", form="seed"):
+# Jeffrey & Onishi 1984 (eqs. 3.19, 4.15; series 'jeffrey/onishi'), in their
+# variables lambda = a_j / a_i, xi = 2 h / (a_i + a_j), L = ln(1/xi):
+#   X^A_11 = 2 l^2/(1+l)^3 / xi + l (1 + 7 l + l^2)/(5 (1+l)^3) L
+#            + (1 + 18 l - 29 l^2 + 18 l^3 + l^4)/(42 (1+l)^3) xi L
+#   Y^A_11 = 4 l (2 + l + 2 l^2)/(15 (1+l)^3) L
+#            + 2 (16 - 45 l + 58 l^2 - 45 l^3 + 16 l^4)/(375 (1+l)^3) xi L
+# and the resistances are a_i X^A_11, a_i Y^A_11.
+
+def jo_squeeze_and_shear(ai, aj, h_eff):
+    l, xi = aj / ai, 2 * h_eff / (ai + aj)
+    L = math.log(1.0 / xi)
+    xa = (2 * l**2 / (1 + l)**3 / xi + l * (1 + 7 * l + l**2) / (5 * (1 + l)**3) * L
+          + (1 + 18 * l - 29 * l**2 + 18 * l**3 + l**4) / (42 * (1 + l)**3) * xi * L)
+    ya = (4 * l * (2 + l + 2 * l**2) / (15 * (1 + l)**3) * L
+          + 2 * (16 - 45 * l + 58 * l**2 - 45 * l**3 + 16 * l**4) / (375 * (1 + l)**3) * xi * L)
+    return ai * xa, ai * ya
+
+
+def resistances(ai, aj, h_eff, level="full", form="seed", series="paper"):
     """Pair coefficients (squeeze [length], shear [length], pump [length^3]),
-    each the mean of the series written from i's side and from j's side.
-    The pump coefficient includes the d^3 of its side."""
+    each the mean of the series written from i's side and from j's side
+    (series 'jeffrey/onishi': squeeze and shear from i's side, which equals
+    j's). The pump coefficient includes the d^3 of its side."""
     if level == "none":
         return 0.0, 0.0, 0.0
     sides = [(ai, aj / ai, h_eff / ai), (aj, ai / aj, h_eff / aj)]
-    sq = 0.5 * sum(a_squeeze(a, b, x) for a, b, x in sides)
+    jo_sq, jo_sh = jo_squeeze_and_shear(ai, aj, h_eff)
+    sq = jo_sq if series == "jeffrey/onishi" else 0.5 * sum(a_squeeze(a, b, x) for a, b, x in sides)
     if level == "squeeze":
         return sq, 0.0, 0.0
-    sh = 0.5 * sum(a_shear(a, b, x) for a, b, x in sides)
+    sh = jo_sh if series == "jeffrey/onishi" else 0.5 * sum(a_shear(a, b, x) for a, b, x in sides)
     pu = 0.5 * sum((2 * a)**3 * a_pump(b, x, form) for a, b, x in sides)
     return sq, sh, pu
 
@@ -85,7 +105,8 @@ def surface_velocity(n, vi, vj, wi, wj, ai, aj):
     return vi - vj - np.cross(ai * wi + aj * wj, n)
 
 
-def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", form="seed"):
+def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", form="seed",
+                series="paper"):
     """Lubrication force on i, its normal and tangential parts, and the
     torques on i and j.
       F_i = -6 pi eta [ a_sq (dv.n) n + a_sh (I - nn) dv ]
@@ -96,7 +117,7 @@ def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", f
     if h >= h_max:
         return dict(f=zero, fn=zero, ft=zero, ti=zero, tj=zero)
     h_eff = max(h, h_min)
-    sq, sh, pu = resistances(ai, aj, h_eff, level, form)
+    sq, sh, pu = resistances(ai, aj, h_eff, level, form, series)
     dv = surface_velocity(n, vi, vj, wi, wj, ai, aj)
     P = np.eye(3) - np.outer(n, n)
     fn = -6 * math.pi * eta * sq * np.dot(dv, n) * n

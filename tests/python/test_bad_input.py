@@ -113,13 +113,15 @@ CASES = [
     ("style lubrication", style("lubrication half"),
      f"{PS}: lubrication must be none, squeeze or full, not half"),
     ("style pump", style("pump kim"), f"{PS}: pump must be seed or kim/karrila, not kim"),
+    ("style series", style("series jo"),
+     f"{PS}: series must be paper or jeffrey/onishi, not jo"),
     ("style kernel", style("kernel sse"),
      f"{PS}: kernel must be auto, generic or simd, not sse"),
     ("style estimate", style("estimate maybe"), f"{PS}: estimate must be yes or no, not maybe"),
     ("style no value", style("pump seed lubrication"), f"{PS}: keyword lubrication needs a value"),
     ("style unknown", style("squish yes"),
-     f"{PS}: unknown keyword squish (expected lubrication, pump, overlap_limit, kernel or "
-     "estimate)"),
+     f"{PS}: unknown keyword squish (expected lubrication, pump, series, overlap_limit, kernel "
+     "or estimate)"),
 
     # ---- pair_coeff on the command line: every coefficient's range, finiteness, number
     ("coeff eta -0.5", coeff(eta="-0.5"), f"{PC}: eta must be >= 0, got -0.5"),

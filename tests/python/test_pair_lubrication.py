@@ -45,10 +45,11 @@ def two_spheres(ai, aj, n, h, vi=(0, 0, 0), vj=(0, 0, 0), wi=(0, 0, 0), wj=(0, 0
     return out
 
 
-def expected(out, ai, aj, vi, vj, wi, wj, coeffs=LUB_COEFFS, level="full", form="seed"):
+def expected(out, ai, aj, vi, vj, wi, wj, coeffs=LUB_COEFFS, level="full", form="seed",
+             series="paper"):
     n, r, h = ref.geometry(out["x"][0], out["x"][1], ai, aj)
     return ref.lubrication(n, h, vi, vj, wi, wj, ai, aj, coeffs[0], coeffs[1], coeffs[2],
-                           level, form)
+                           level, form, series)
 
 
 def assert_vec(actual, wanted, rtol=1e-9, scale=None):
@@ -157,6 +158,25 @@ def test_general_motion(beta, h, form):
     assert np.array_equal(out["f"][1], -out["f"][0])
     assert_vec(out["torque"][0], want["ti"])
     assert_vec(out["torque"][1], want["tj"])
+
+
+@pytest.mark.parametrize("beta", RATIOS)
+@pytest.mark.parametrize("h", [1e-4, 2e-3, 2e-2])
+def test_series_jeffrey_onishi(beta, h):
+    ai, aj = 0.5, 0.5 * beta
+    n, vi, vj, wi, wj = case(int(1000 * beta + 1e5 * h))
+    out = two_spheres(ai, aj, n, h, vi, vj, wi, wj,
+                      style="pair_style lubcontact series jeffrey/onishi")
+    want = expected(out, ai, aj, vi, vj, wi, wj, series="jeffrey/onishi")
+    assert_vec(out["f"][0], want["f"])
+    assert np.array_equal(out["f"][1], -out["f"][0])
+    assert_vec(out["torque"][0], want["ti"])
+    assert_vec(out["torque"][1], want["tj"])
+    paper = expected(out, ai, aj, vi, vj, wi, wj)
+    if beta == 1.0:    # equal spheres: one series
+        assert_vec(want["f"], paper["f"], rtol=1e-13)
+    else:              # so that the test above can tell the two apart
+        assert np.abs(want["f"] - paper["f"]).max() > 1e-5 * np.abs(paper["f"]).max()
 
 
 def test_pump_forms_differ():
@@ -347,3 +367,29 @@ def test_virial_of_one_pair(newton):
                      d[0] * f[0][1], d[0] * f[0][2], d[1] * f[0][2]]) / volume
     assert np.abs(want[3] - d[1] * f[0][0] / volume) > 1e-3 * np.abs(want).max()
     np.testing.assert_allclose(p, want, rtol=1e-10, atol=1e-14 * np.abs(want).max())
+
+
+def test_restart_keeps_the_series_and_pump_forms(tmp_path):
+    # read_restart restores the style with its settings: the forces after it
+    # are those of series jeffrey/onishi and pump kim/karrila, not the defaults
+    ai, aj, h = 0.5, 0.7, 2e-3
+    n, vi, vj, wi, wj = case(9)
+    xi = XJ + (ai + aj + h) * np.asarray(n)
+    spheres = [dict(x=xi, d=2 * ai, v=vi, w=wi), dict(x=XJ, d=2 * aj, v=vj, w=wj)]
+    style = "pair_style lubcontact series jeffrey/onishi pump kim/karrila"
+    path = str(tmp_path / "pair.restart")
+    lmp = new_lammps()
+    place_spheres(lmp, spheres, pair_style=style, pair_coeff=coeff_line(LUB_COEFFS))
+    lmp.command("run 0")
+    before = {q: per_atom(lmp, q) for q in ("f", "torque")}
+    lmp.command(f"write_restart {path}")
+    lmp.close()
+    lmp = new_lammps()
+    lmp.commands_list([f"read_restart {path}", "neighbor 0.3 bin", "run 0"])
+    after = {q: per_atom(lmp, q) for q in ("f", "torque")}
+    lmp.close()
+    for q in before:
+        np.testing.assert_array_equal(after[q], before[q])
+    defaults = two_spheres(ai, aj, n, h, vi, vj, wi, wj)
+    assert np.abs(defaults["f"] - before["f"]).max() > 1e-5 * np.abs(before["f"]).max()
+    assert np.abs(defaults["torque"] - before["torque"]).max() > 1e-3 * np.abs(before["torque"]).max()

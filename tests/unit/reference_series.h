@@ -78,6 +78,48 @@ inline ld ref_pump_kk(ld di, ld dj, ld h)
       s.xi * s.L;
 }
 
+/* ---- Jeffrey & Onishi 1984 near-contact forms, in their own variables ----
+   lambda = a_j / a_i, xi = 2 h / (a_i + a_j), L = ln(1/xi); the resistance
+   (a length) is a_i times the scalar function:
+     X^A_11 = g1 / xi + g2 L + g3 xi L   (eq. 3.19)
+     Y^A_11 = g2 L + g3 xi L              (eq. 4.15)                        */
+
+struct JeffreyOnishi {
+  ld a, lambda, xi, L;
+};
+
+inline JeffreyOnishi jo_side(ld di, ld dj, ld h)
+{
+  JeffreyOnishi s;
+  s.a = di / 2.0L;
+  s.lambda = dj / di;
+  s.xi = 4.0L * h / (di + dj);
+  s.L = std::log(1.0L / s.xi);
+  return s;
+}
+
+inline ld ref_squeeze_jo(ld di, ld dj, ld h)
+{
+  const JeffreyOnishi s = jo_side(di, dj, h);
+  const ld l = s.lambda, l1 = std::pow(1.0L + l, 3);
+  const ld g1 = 2.0L * l * l / l1;
+  const ld g2 = l * (1.0L + 7.0L * l + l * l) / (5.0L * l1);
+  const ld g3 = (1.0L + 18.0L * l - 29.0L * l * l + 18.0L * std::pow(l, 3) + std::pow(l, 4)) /
+      (42.0L * l1);
+  return s.a * (g1 / s.xi + g2 * s.L + g3 * s.xi * s.L);
+}
+
+inline ld ref_shear_jo(ld di, ld dj, ld h)
+{
+  const JeffreyOnishi s = jo_side(di, dj, h);
+  const ld l = s.lambda, l1 = std::pow(1.0L + l, 3);
+  const ld g2 = 4.0L * l * (2.0L + l + 2.0L * l * l) / (15.0L * l1);
+  const ld g3 = 2.0L *
+      (16.0L - 45.0L * l + 58.0L * l * l - 45.0L * std::pow(l, 3) + 16.0L * std::pow(l, 4)) /
+      (375.0L * l1);
+  return s.a * (g2 * s.L + g3 * s.xi * s.L);
+}
+
 }    // namespace reference
 
 #endif

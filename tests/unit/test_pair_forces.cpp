@@ -45,7 +45,7 @@ struct Reference {
      T_i = T_pump - a_i n x F_t,total,  T_j = -T_pump - a_j n x F_t,total            */
 Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
                          const PairCoefficients &c, Lubrication level, PumpForm form,
-                         ld dt, bool update_history)
+                         Series series, ld dt, bool update_history)
 {
   using namespace reference;
   Reference out;
@@ -56,9 +56,12 @@ Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
   const V3 vt = vr - dotl(vr, n) * n - crossl(ai * wi + aj * wj, n);
   const ld di = 2 * ai, dj = 2 * aj;
   ld sq = 0, sh = 0, pu = 0;
-  if (level != Lubrication::None) sq = 0.5L * (ref_squeeze(di, dj, h_eff) + ref_squeeze(dj, di, h_eff));
+  const bool jo = (series == Series::JeffreyOnishi);
+  if (level != Lubrication::None)
+    sq = jo ? ref_squeeze_jo(di, dj, h_eff)
+            : 0.5L * (ref_squeeze(di, dj, h_eff) + ref_squeeze(dj, di, h_eff));
   if (level == Lubrication::Full) {
-    sh = 0.5L * (ref_shear(di, dj, h_eff) + ref_shear(dj, di, h_eff));
+    sh = jo ? ref_shear_jo(di, dj, h_eff) : 0.5L * (ref_shear(di, dj, h_eff) + ref_shear(dj, di, h_eff));
     pu = (form == PumpForm::Seed)
         ? 0.5L * (di * di * di * ref_pump_seed(di, dj, h_eff) + dj * dj * dj * ref_pump_seed(dj, di, h_eff))
         : 0.5L * (di * di * di * ref_pump_kk(di, dj, h_eff) + dj * dj * dj * ref_pump_kk(dj, di, h_eff));
@@ -134,9 +137,10 @@ RandomPair random_pair(std::mt19937 &gen, double ai, double aj)
   return p;
 }
 
-PairStep step_of(Lubrication level, PumpForm form, bool update_history)
+PairStep step_of(Lubrication level, PumpForm form, bool update_history,
+                 Series series = Series::Paper)
 {
-  return {level, form, 0.1, 1e-3, update_history};
+  return {level, form, series, 0.1, 1e-3, update_history};
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)
@@ -150,26 +154,27 @@ PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairSt
 }    // namespace
 
 // Every regime (touching and sliding or sticking, inside h_min, lubricated),
-// every lubrication level and pump form, with and without repulsion and the
-// history's increment.
+// every lubrication level, pump form and series, with and without repulsion
+// and the history's increment.
 TEST(PairForces, MatchTheNotesTranscription)
 {
   std::mt19937 gen(314);
   int contacts = 0, sliding = 0, below_hmin = 0, lubricated = 0, trial = 0;
   for (const Lubrication level : {Lubrication::None, Lubrication::Squeeze, Lubrication::Full})
     for (const PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila})
+      for (const Series series : {Series::Paper, Series::JeffreyOnishi})
       for (const double krep : {0.0, 1e-6})
         for (const bool update_history : {true, false}) {
           PairCoefficients c = BASE;
           c.krep = krep;
-          const PairStep step = step_of(level, form, update_history);
+          const PairStep step = step_of(level, form, update_history, series);
           const PairModel m = model_of(c, 0.43, 0.6, step);
           for (int k = 0; k < 100; k++, trial++) {
             const RandomPair p = random_pair(gen, 0.43, 0.6);
             const PairResult<double> got = pair_forces(p.state(), m, step);
             const Reference want = reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi),
                                                   wide(p.wj), wide(p.u), c, level, form,
-                                                  step.dt, update_history);
+                                                  series, step.dt, update_history);
             EXPECT_EQ(got.contact, want.contact) << "trial " << trial;
             expect_close(got.force, want.force, 1e-11, "force", trial);
             expect_close(got.torque_i, want.torque_i, 1e-11, "torque_i", trial);
@@ -183,11 +188,11 @@ TEST(PairForces, MatchTheNotesTranscription)
             sliding += (h < 0.0) && (c.kt * std::sqrt(dot(p.u, p.u)) > c.mu * c.kn * -h);
           }
         }
-  EXPECT_GT(contacts, 500);
-  EXPECT_GT(sliding, 100);
-  EXPECT_LT(sliding, contacts - 100);
-  EXPECT_GT(below_hmin, 300);
-  EXPECT_GT(lubricated, 1000);
+  EXPECT_GT(contacts, 1000);
+  EXPECT_GT(sliding, 200);
+  EXPECT_LT(sliding, contacts - 200);
+  EXPECT_GT(below_hmin, 600);
+  EXPECT_GT(lubricated, 2000);
 }
 
 // Swapping i and j gives the opposite force and exchanges the torques.
@@ -241,7 +246,8 @@ TEST(PairForcesBatch, EachLaneEqualsTheDoubles)
       for (const bool update_history : {true, false}) {
         PairCoefficients c = BASE;
         c.krep = krep;
-        const PairStep step = step_of(level, PumpForm::KimKarrila, update_history);
+        const PairStep step = step_of(level, PumpForm::KimKarrila, update_history,
+                                      Series::JeffreyOnishi);
         const PairModel m = model_of(c, 0.43, 0.6, step);
         for (int trial = 0; trial < 200; trial++) {
           PairState<double> one[BATCH_WIDTH];

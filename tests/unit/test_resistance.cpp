@@ -275,6 +275,50 @@ TEST(PairResistance, PositiveAndDecreasingWithGap)
 }
 
 /* ------------------------------------------------------------------------ */
+/* series jeffrey/onishi                                                      */
+
+// Squeeze and shear are Jeffrey & Onishi's near-contact forms, the same
+// from either sphere's side with no averaging; the pump keeps its form.
+TEST(SeriesJeffreyOnishi, SqueezeAndShearAreTheSameFromEitherSide)
+{
+  for (double dj : {1.4, 0.6, 3.0, 1.0}) {
+    const double di = 1.0, ai = di / 2, aj = dj / 2;
+    for (double g : kGapOverA) {
+      const double h = g * ai;
+      const Resistance jo =
+          pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed, Series::JeffreyOnishi);
+      const Resistance paper =
+          pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
+      EXPECT_LT(rel(jo.squeeze, ref_squeeze_jo(di, dj, h)), kRelTol) << "dj=" << dj << " h/a=" << g;
+      EXPECT_LT(rel(jo.squeeze, ref_squeeze_jo(dj, di, h)), kRelTol) << "dj=" << dj << " h/a=" << g;
+      EXPECT_LT(rel(jo.shear, ref_shear_jo(di, dj, h)), kRelTol) << "dj=" << dj << " h/a=" << g;
+      EXPECT_LT(rel(jo.shear, ref_shear_jo(dj, di, h)), kRelTol) << "dj=" << dj << " h/a=" << g;
+      EXPECT_EQ(jo.pump, paper.pump);
+      if (dj == di) {    // equal spheres: the two series are one
+        EXPECT_LT(rel(jo.squeeze, paper.squeeze), 1e-14);
+        EXPECT_LT(rel(jo.shear, paper.shear), 1e-14);
+      }
+    }
+  }
+}
+
+// For the paper's 1:1.4 mixture the factor beta changes the O(ln) squeeze
+// term of unequal pairs by several per cent of the squeeze resistance's
+// logarithmic part; the paper's form exceeds Jeffrey & Onishi's there.
+TEST(SeriesJeffreyOnishi, DiffersFromThePapersForUnequalSpheres)
+{
+  const double ai = 0.5, aj = 0.7, h = 1e-3;
+  const Resistance jo =
+      pair_resistance(ai, aj, h, Lubrication::Squeeze, PumpForm::Seed, Series::JeffreyOnishi);
+  const Resistance paper =
+      pair_resistance(ai, aj, h, Lubrication::Squeeze, PumpForm::Seed, Series::Paper);
+  const double lead = ai * ai * aj * aj / ((ai + aj) * (ai + aj) * h);
+  const double change = (paper.squeeze - jo.squeeze) / (paper.squeeze - lead);
+  EXPECT_GT(change, 0.01);
+  EXPECT_LT(change, 0.2);
+}
+
+/* ------------------------------------------------------------------------ */
 /* the pair loop's own logarithm                                              */
 
 // log_positive against std::log over the whole range of normal doubles, and

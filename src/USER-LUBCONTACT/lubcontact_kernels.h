@@ -36,6 +36,10 @@ enum class PumpForm : int { Seed = 0, KimKarrila = 1 };
 // own logarithm, the two sides averaged) or Jeffrey & Onishi's (a factor
 // beta in the squeeze term, one logarithm of (a_i + a_j) / (2 h)).
 enum class Series : int { Paper = 0, JeffreyOnishi = 1 };
+// The relative velocity the shear lubrication acts on: that of the two
+// surfaces at the gap (with the rotations; frame invariant), or the paper's
+// printed (I - nn)(v_i - v_j) of the centres.
+enum class ShearVelocity : int { Surface = 0, Centre = 1 };
 
 static constexpr double PI = 3.14159265358979323846;
 
@@ -458,6 +462,8 @@ struct PairStep {
   Lubrication level;
   PumpForm form;
   Series series;
+  ShearVelocity shear_velocity;
+  bool lubricate_overlaps;    // overlapping pairs feel the lubrication at h_min (else none)
   double overlap_limit;    // fraction of the smaller diameter
   double dt;               // for the history's increment
   bool update_history;     // false while LAMMPS sets up a run (and in single())
@@ -535,11 +541,20 @@ LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const 
   out.vn = dot(p.vr, n);
   out.dvt = surface_tangential_velocity(p.vr, n, p.wsum);
 
-  const ResistanceOf<T> res = evaluate_resistance(m.resistance, h_eff, h_inv, step.level);
-  out.flub_n = (-m.six_pi_eta) * res.squeeze * out.vn;
-  out.flub_t = ((-m.six_pi_eta) * res.shear) * out.dvt;
-
+  ResistanceOf<T> res = evaluate_resistance(m.resistance, h_eff, h_inv, step.level);
   out.contact = h < 0.0;
+  if (!step.lubricate_overlaps) {
+    const auto apart = h >= 0.0;
+    res.squeeze = where(apart, res.squeeze);
+    res.shear = where(apart, res.shear);
+    res.pump = where(apart, res.pump);
+  }
+  out.flub_n = (-m.six_pi_eta) * res.squeeze * out.vn;
+  const Vec3Of<T> dv_shear = (step.shear_velocity == ShearVelocity::Surface)
+      ? out.dvt
+      : p.vr - out.vn * n;
+  out.flub_t = ((-m.six_pi_eta) * res.shear) * dv_shear;
+
   out.too_deep = out.contact && (-h > m.overlap_max);
   const T zero = all<T>(0.0);
   out.fc_n = zero;

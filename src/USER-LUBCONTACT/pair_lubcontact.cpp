@@ -39,6 +39,7 @@ using LubContact::dot3;
 using LubContact::Lubrication;
 using LubContact::PumpForm;
 using LubContact::Series;
+using LubContact::ShearVelocity;
 
 namespace {
 // Order of the per-type-pair coefficients, in pair_coeff and in potential files.
@@ -74,6 +75,8 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   lubrication = Lubrication::Full;
   pump_form = PumpForm::Seed;
   series = Series::Paper;
+  shear_velocity = ShearVelocity::Surface;
+  lubricate_overlaps = true;
   overlap_limit = 0.1;
   estimate_flag = 1;
   kernel = Kernel::Auto;
@@ -265,7 +268,8 @@ LubContact::PairStep PairLubContact::pass_settings() const
 {
   // no history increments while LAMMPS sets up a run (forces are then
   // recomputed at the same positions)
-  return {lubrication, pump_form, series, overlap_limit, dt, update->setupflag == 0};
+  return {lubrication,        pump_form,     series, shear_velocity,
+          lubricate_overlaps, overlap_limit, dt,     update->setupflag == 0};
 }
 
 /* ---------------------------------------------------------------------- */
@@ -374,6 +378,19 @@ void PairLubContact::settings(int narg, char **arg)
       else
         error->all(FLERR, "pair_style lubcontact: series must be paper or jeffrey/onishi, not {}",
                    value);
+    } else if (key == "shear_velocity") {
+      if (value == "surface")
+        shear_velocity = ShearVelocity::Surface;
+      else if (value == "centre")
+        shear_velocity = ShearVelocity::Centre;
+      else
+        error->all(FLERR, "pair_style lubcontact: shear_velocity must be surface or centre, not {}",
+                   value);
+    } else if (key == "lubricate_overlaps") {
+      if (value != "yes" && value != "no")
+        error->all(FLERR, "pair_style lubcontact: lubricate_overlaps must be yes or no, not {}",
+                   value);
+      lubricate_overlaps = (value == "yes");
     } else if (key == "overlap_limit") {
       overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
                                                    "overlap_limit", value,
@@ -396,7 +413,7 @@ void PairLubContact::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "
-                 "overlap_limit, kernel or estimate)", key);
+                 "shear_velocity, lubricate_overlaps, overlap_limit, kernel or estimate)", key);
     }
     iarg += 2;
   }
@@ -786,25 +803,28 @@ void PairLubContact::estimate_stable_timestep()
 
 void PairLubContact::write_restart_settings(FILE *fp)
 {
-  const int forms[3] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
-                        static_cast<int>(series)};
-  fwrite(forms, sizeof(int), 3, fp);
+  const int forms[5] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
+                        static_cast<int>(series), static_cast<int>(shear_velocity),
+                        lubricate_overlaps ? 1 : 0};
+  fwrite(forms, sizeof(int), 5, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
   fwrite(&estimate_flag, sizeof(int), 1, fp);
 }
 
 void PairLubContact::read_restart_settings(FILE *fp)
 {
-  int forms[3];
+  int forms[5];
   if (comm->me == 0) {
-    utils::sfread(FLERR, forms, sizeof(int), 3, fp, nullptr, error);
+    utils::sfread(FLERR, forms, sizeof(int), 5, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &estimate_flag, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(forms, 3, MPI_INT, 0, world);
+  MPI_Bcast(forms, 5, MPI_INT, 0, world);
   lubrication = static_cast<Lubrication>(forms[0]);
   pump_form = static_cast<PumpForm>(forms[1]);
   series = static_cast<Series>(forms[2]);
+  shear_velocity = static_cast<ShearVelocity>(forms[3]);
+  lubricate_overlaps = (forms[4] != 0);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&estimate_flag, 1, MPI_INT, 0, world);
 }

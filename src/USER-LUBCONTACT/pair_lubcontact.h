@@ -96,6 +96,8 @@ class PairLubContact : public Pair {
   LubContact::Lubrication lubrication;
   LubContact::PumpForm pump_form;
   LubContact::Series series;
+  LubContact::ShearVelocity shear_velocity;
+  bool lubricate_overlaps;
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last

@@ -106,7 +106,7 @@ def surface_velocity(n, vi, vj, wi, wj, ai, aj):
 
 
 def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", form="seed",
-                series="paper"):
+                series="paper", shear_velocity="surface", lubricate_overlaps=True):
     """Lubrication force on i, its normal and tangential parts, and the
     torques on i and j.
       F_i = -6 pi eta [ a_sq (dv.n) n + a_sh (I - nn) dv ]
@@ -118,10 +118,16 @@ def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", f
         return dict(f=zero, fn=zero, ft=zero, ti=zero, tj=zero)
     h_eff = max(h, h_min)
     sq, sh, pu = resistances(ai, aj, h_eff, level, form, series)
+    if h < 0 and not lubricate_overlaps:
+        sq = sh = pu = 0.0
     dv = surface_velocity(n, vi, vj, wi, wj, ai, aj)
+    if shear_velocity == "centre":    # the paper's printed (I - nn)(v_i - v_j)
+        dv_shear = np.asarray(vi, float) - np.asarray(vj, float)
+    else:
+        dv_shear = dv
     P = np.eye(3) - np.outer(n, n)
     fn = -6 * math.pi * eta * sq * np.dot(dv, n) * n
-    ft = -6 * math.pi * eta * sh * (P @ dv)
+    ft = -6 * math.pi * eta * sh * (P @ dv_shear)
     f = fn + ft
     pump = -math.pi * eta * pu * (P @ (np.asarray(wi, float) - np.asarray(wj, float)))
     return dict(f=f, fn=fn, ft=ft, ti=pump - ai * np.cross(n, f), tj=-pump - aj * np.cross(n, f))

@@ -179,6 +179,29 @@ def test_series_jeffrey_onishi(beta, h):
         assert np.abs(want["f"] - paper["f"]).max() > 1e-5 * np.abs(paper["f"]).max()
 
 
+@pytest.mark.parametrize("beta", RATIOS)
+@pytest.mark.parametrize("h", [-2e-4, 5e-4, 2e-2])
+@pytest.mark.parametrize("shear,overlaps", [("centre", "yes"), ("surface", "no"),
+                                            ("centre", "no")])
+def test_shear_velocity_and_lubricate_overlaps(beta, h, shear, overlaps):
+    ai, aj = 0.5, 0.5 * beta
+    n, vi, vj, wi, wj = case(int(1000 * beta + 1e5 * abs(h)) + 3)
+    style = f"pair_style lubcontact shear_velocity {shear} lubricate_overlaps {overlaps}"
+    out = two_spheres(ai, aj, n, h, vi, vj, wi, wj, style=style)
+    nn, r, hh = ref.geometry(out["x"][0], out["x"][1], ai, aj)
+    want = ref.lubrication(nn, hh, vi, vj, wi, wj, ai, aj, ETA, H_MIN, H_MAX,
+                           shear_velocity=shear, lubricate_overlaps=(overlaps == "yes"))
+    f, t = want["f"], want["ti"]
+    if hh < 0:    # plus the (history-free, run 0) contact spring
+        fn, ft, _, _ = ref.contact(nn, hh, np.zeros(3), *LUB_COEFFS[3:6])
+        f = f + fn + ft
+    assert_vec(out["f"][0], f)
+    assert_vec(out["torque"][0], t, scale=np.abs(want["ti"]).max() + 1e-300)
+    default = ref.lubrication(nn, hh, vi, vj, wi, wj, ai, aj, ETA, H_MIN, H_MAX)
+    if shear == "centre" or (overlaps == "no" and hh < 0):    # the option matters here
+        assert np.abs(default["f"] - want["f"]).max() > 1e-6 * np.abs(default["f"]).max()
+
+
 def test_pump_forms_differ():
     # the pump option really switches the series (so the test above checks both)
     ai, aj, h = 0.5, 0.7, 2e-3

@@ -45,7 +45,9 @@ struct Reference {
      T_i = T_pump - a_i n x F_t,total,  T_j = -T_pump - a_j n x F_t,total            */
 Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
                          const PairCoefficients &c, Lubrication level, PumpForm form,
-                         Series series, ld dt, bool update_history)
+                         Series series, ld dt, bool update_history,
+                         ShearVelocity shear_velocity = ShearVelocity::Surface,
+                         bool lubricate_overlaps = true)
 {
   using namespace reference;
   Reference out;
@@ -66,8 +68,10 @@ Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
         ? 0.5L * (di * di * di * ref_pump_seed(di, dj, h_eff) + dj * dj * dj * ref_pump_seed(dj, di, h_eff))
         : 0.5L * (di * di * di * ref_pump_kk(di, dj, h_eff) + dj * dj * dj * ref_pump_kk(dj, di, h_eff));
   }
+  if (h < 0 && !lubricate_overlaps) sq = sh = pu = 0;
   const ld six_pi_eta = 6 * PI_L * c.eta;
-  V3 ft = (-six_pi_eta * sh) * vt;
+  const V3 v_shear = (shear_velocity == ShearVelocity::Surface) ? vt : vr - dotl(vr, n) * n;
+  V3 ft = (-six_pi_eta * sh) * v_shear;
   ld fn = -six_pi_eta * sq * dotl(vr, n);
   out.contact = h < 0;
   out.history = {0, 0, 0};
@@ -138,9 +142,11 @@ RandomPair random_pair(std::mt19937 &gen, double ai, double aj)
 }
 
 PairStep step_of(Lubrication level, PumpForm form, bool update_history,
-                 Series series = Series::Paper)
+                 Series series = Series::Paper,
+                 ShearVelocity shear_velocity = ShearVelocity::Surface,
+                 bool lubricate_overlaps = true)
 {
-  return {level, form, series, 0.1, 1e-3, update_history};
+  return {level, form, series, shear_velocity, lubricate_overlaps, 0.1, 1e-3, update_history};
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)
@@ -193,6 +199,36 @@ TEST(PairForces, MatchTheNotesTranscription)
   EXPECT_LT(sliding, contacts - 200);
   EXPECT_GT(below_hmin, 600);
   EXPECT_GT(lubricated, 2000);
+}
+
+// The diagnostic options: the shear lubrication on the centres' relative
+// velocity, and no lubrication on overlapping pairs.
+TEST(PairForces, OptionsMatchTheNotesTranscription)
+{
+  std::mt19937 gen(21);
+  int changed = 0, trial = 0;
+  for (const ShearVelocity shear : {ShearVelocity::Surface, ShearVelocity::Centre})
+    for (const bool overlaps : {true, false}) {
+      const PairStep step = step_of(Lubrication::Full, PumpForm::Seed, true, Series::Paper, shear,
+                                    overlaps);
+      const PairStep plain = step_of(Lubrication::Full, PumpForm::Seed, true);
+      const PairModel m = model_of(BASE, 0.43, 0.6, step);
+      for (int k = 0; k < 200; k++, trial++) {
+        const RandomPair p = random_pair(gen, 0.43, 0.6);
+        const PairResult<double> got = pair_forces(p.state(), m, step);
+        const Reference want =
+            reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj),
+                           wide(p.u), BASE, Lubrication::Full, PumpForm::Seed, Series::Paper,
+                           step.dt, true, shear, overlaps);
+        // (the torques cancel more with the centres' velocity: 1e-10 of their size)
+        expect_close(got.force, want.force, 1e-11, "force", trial);
+        expect_close(got.torque_i, want.torque_i, 1e-10, "torque_i", trial);
+        expect_close(got.torque_j, want.torque_j, 1e-10, "torque_j", trial);
+        const PairResult<double> base = pair_forces(p.state(), m, plain);
+        changed += (dot(got.force - base.force, got.force - base.force) > 0.0);
+      }
+    }
+  EXPECT_GT(changed, 300);    // the options change the forces (of 600 non-default trials)
 }
 
 // Swapping i and j gives the opposite force and exchanges the torques.

@@ -395,6 +395,20 @@ def test_tiny_protocol_run_goes_through_every_phase(tmp_path):
         assert (tmp_path / f"img_{label}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_pair_options_reach_the_pair_style(tmp_path):
+    # the deck's pair_options variable runs the model's alternatives
+    log = tmp_path / "log.lammps"
+    args = [launcher(), "-in", "in.reversal", "-log", str(log), "-screen", "none",
+            "-var", "N", "100", "-var", "pre_strain", "0.02", "-var", "rest_strain", "0.01",
+            "-var", "post_strain", "0.2", "-var", "npoints", "2", "-var", "per_decade", "1",
+            "-var", "out", str(tmp_path / "r.dat"), "-var", "pdf_prefix", str(tmp_path / "pdf"),
+            "-var", "pair_options", "series jeffrey/onishi shear_velocity centre"]
+    subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(), check=True)
+    lines = [line.split() for line in log.read_text().splitlines()]
+    assert ["pair_style", "lubcontact", "series", "jeffrey/onishi", "shear_velocity",
+            "centre"] in lines
+
+
 def test_ramped_protocol_follows_the_strain_and_the_step_estimate(tmp_path):
     """With ramp yes the deck's rate after reversal is clamp(s/ramp_strain, floor, 1)
     of the interval's starting strain, and it runs the steps protocol_steps() says."""

@@ -432,6 +432,18 @@ inline double critical_timestep(double mass, double stiffness, double damping)
   return 2.0 / (omega * (std::sqrt(1.0 + zeta * zeta) + zeta));
 }
 
+/* lubricate/poly (LAMMPS COLLOID) turns spins into the frame of the imposed
+   flow by adding half the box's tilt rates, 0.5 (h_rate[3], -h_rate[4],
+   h_rate[5]), where minus the flow's spin is that over the box lengths
+   (yz, xz: L_z; xy: L_y).  Its shear lubrication therefore sees each spin
+   offset by the difference, and under shear drives the spheres towards L_y
+   times the flow's spin.  That offset, for comparisons with that code.   */
+inline Vec3 legacy_spin_offset(const double h_rate[6], double ly, double lz)
+{
+  return {0.5 * h_rate[3] * (1.0 - 1.0 / lz), -0.5 * h_rate[4] * (1.0 - 1.0 / lz),
+          0.5 * h_rate[5] * (1.0 - 1.0 / ly)};
+}
+
 /* ---- one pair, whole ---- */
 
 // The coefficients of a type pair, in the order of pair_coeff and of
@@ -464,6 +476,10 @@ struct PairStep {
   Series series;
   ShearVelocity shear_velocity;
   bool lubricate_overlaps;    // overlapping pairs feel the lubrication at h_min (else none)
+  // added to both spheres' spins in the shear lubrication's surface velocity:
+  // zero, or the defect of lubricate/poly that pair_style keyword
+  // legacy_spin_offset reproduces (legacy_spin_offset() below)
+  Vec3 lubrication_spin_offset;
   double overlap_limit;    // fraction of the smaller diameter
   double dt;               // for the history's increment
   bool update_history;     // false while LAMMPS sets up a run (and in single())
@@ -550,9 +566,12 @@ LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const 
     res.pump = where(apart, res.pump);
   }
   out.flub_n = (-m.six_pi_eta) * res.squeeze * out.vn;
-  const Vec3Of<T> dv_shear = (step.shear_velocity == ShearVelocity::Surface)
-      ? out.dvt
-      : p.vr - out.vn * n;
+  Vec3Of<T> dv_shear = (step.shear_velocity == ShearVelocity::Surface) ? out.dvt : p.vr - out.vn * n;
+  const Vec3 &spin = step.lubrication_spin_offset;
+  if (spin.x != 0.0 || spin.y != 0.0 || spin.z != 0.0) {
+    const Vec3Of<T> offset{all<T>(spin.x), all<T>(spin.y), all<T>(spin.z)};
+    dv_shear = dv_shear - cross((m.ai + m.aj) * offset, n);
+  }
   out.flub_t = ((-m.six_pi_eta) * res.shear) * dv_shear;
 
   out.too_deep = out.contact && (-h > m.overlap_max);

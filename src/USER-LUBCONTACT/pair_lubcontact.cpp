@@ -77,6 +77,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   series = Series::Paper;
   shear_velocity = ShearVelocity::Surface;
   lubricate_overlaps = true;
+  legacy_spin = false;
   overlap_limit = 0.1;
   estimate_flag = 1;
   kernel = Kernel::Auto;
@@ -268,8 +269,11 @@ LubContact::PairStep PairLubContact::pass_settings() const
 {
   // no history increments while LAMMPS sets up a run (forces are then
   // recomputed at the same positions)
-  return {lubrication,        pump_form,     series, shear_velocity,
-          lubricate_overlaps, overlap_limit, dt,     update->setupflag == 0};
+  const LubContact::Vec3 spin_offset = legacy_spin
+      ? LubContact::legacy_spin_offset(domain->h_rate, domain->yprd, domain->zprd)
+      : LubContact::Vec3{0.0, 0.0, 0.0};
+  return {lubrication, pump_form,     series, shear_velocity,         lubricate_overlaps,
+          spin_offset, overlap_limit, dt,     update->setupflag == 0};
 }
 
 /* ---------------------------------------------------------------------- */
@@ -391,6 +395,11 @@ void PairLubContact::settings(int narg, char **arg)
         error->all(FLERR, "pair_style lubcontact: lubricate_overlaps must be yes or no, not {}",
                    value);
       lubricate_overlaps = (value == "yes");
+    } else if (key == "legacy_spin_offset") {
+      if (value != "yes" && value != "no")
+        error->all(FLERR, "pair_style lubcontact: legacy_spin_offset must be yes or no, not {}",
+                   value);
+      legacy_spin = (value == "yes");
     } else if (key == "overlap_limit") {
       overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
                                                    "overlap_limit", value,
@@ -413,7 +422,8 @@ void PairLubContact::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "
-                 "shear_velocity, lubricate_overlaps, overlap_limit, kernel or estimate)", key);
+                 "shear_velocity, lubricate_overlaps, legacy_spin_offset, overlap_limit, kernel or "
+                 "estimate)", key);
     }
     iarg += 2;
   }
@@ -617,6 +627,11 @@ void PairLubContact::init_style()
                            : std::string("one pair at a time (kernel generic)"));
   use_batches = batched;
   kernel_reported = true;
+  if (legacy_spin && comm->me == 0)
+    error->warning(FLERR,
+                   "pair lubcontact: legacy_spin_offset yes reproduces a defect of LAMMPS's "
+                   "lubricate/poly under a deforming box (spins offset by half the tilt rate, not "
+                   "the shear rate): the physics is wrong; use it only to compare with that code");
 
   if (fix_history == nullptr) {
     const std::string cmd = history_id + " all NEIGH_HISTORY " + std::to_string(SIZE_HISTORY);
@@ -803,28 +818,29 @@ void PairLubContact::estimate_stable_timestep()
 
 void PairLubContact::write_restart_settings(FILE *fp)
 {
-  const int forms[5] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
+  const int forms[6] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
                         static_cast<int>(series), static_cast<int>(shear_velocity),
-                        lubricate_overlaps ? 1 : 0};
-  fwrite(forms, sizeof(int), 5, fp);
+                        lubricate_overlaps ? 1 : 0, legacy_spin ? 1 : 0};
+  fwrite(forms, sizeof(int), 6, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
   fwrite(&estimate_flag, sizeof(int), 1, fp);
 }
 
 void PairLubContact::read_restart_settings(FILE *fp)
 {
-  int forms[5];
+  int forms[6];
   if (comm->me == 0) {
-    utils::sfread(FLERR, forms, sizeof(int), 5, fp, nullptr, error);
+    utils::sfread(FLERR, forms, sizeof(int), 6, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &estimate_flag, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(forms, 5, MPI_INT, 0, world);
+  MPI_Bcast(forms, 6, MPI_INT, 0, world);
   lubrication = static_cast<Lubrication>(forms[0]);
   pump_form = static_cast<PumpForm>(forms[1]);
   series = static_cast<Series>(forms[2]);
   shear_velocity = static_cast<ShearVelocity>(forms[3]);
   lubricate_overlaps = (forms[4] != 0);
+  legacy_spin = (forms[5] != 0);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&estimate_flag, 1, MPI_INT, 0, world);
 }

@@ -98,6 +98,7 @@ class PairLubContact : public Pair {
   LubContact::Series series;
   LubContact::ShearVelocity shear_velocity;
   bool lubricate_overlaps;
+  bool legacy_spin;         // legacy_spin_offset: lubricate/poly's defect, for comparisons
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
   int estimate_flag;        // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last

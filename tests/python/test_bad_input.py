@@ -119,13 +119,15 @@ CASES = [
      f"{PS}: shear_velocity must be surface or centre, not center"),
     ("style lubricate_overlaps", style("lubricate_overlaps 1"),
      f"{PS}: lubricate_overlaps must be yes or no, not 1"),
+    ("style legacy_spin_offset", style("legacy_spin_offset on"),
+     f"{PS}: legacy_spin_offset must be yes or no, not on"),
     ("style kernel", style("kernel sse"),
      f"{PS}: kernel must be auto, generic or simd, not sse"),
     ("style estimate", style("estimate maybe"), f"{PS}: estimate must be yes or no, not maybe"),
     ("style no value", style("pump seed lubrication"), f"{PS}: keyword lubrication needs a value"),
     ("style unknown", style("squish yes"),
      f"{PS}: unknown keyword squish (expected lubrication, pump, series, shear_velocity, "
-     "lubricate_overlaps, overlap_limit, kernel or estimate)"),
+     "lubricate_overlaps, legacy_spin_offset, overlap_limit, kernel or estimate)"),
 
     # ---- pair_coeff on the command line: every coefficient's range, finiteness, number
     ("coeff eta -0.5", coeff(eta="-0.5"), f"{PC}: eta must be >= 0, got -0.5"),

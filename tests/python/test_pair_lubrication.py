@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import reference as ref
-from conftest import coeff_line, new_lammps, per_atom, place_spheres
+from conftest import coeff_line, new_lammps, per_atom, place_spheres, run_deck, sphere_commands
 
 ETA, H_MIN, H_MAX = 0.1, 1e-3, 0.05
 # no contact stiffness matters here (gaps > 0), no repulsion
@@ -416,3 +416,34 @@ def test_restart_keeps_the_series_and_pump_forms(tmp_path):
     defaults = two_spheres(ai, aj, n, h, vi, vj, wi, wj)
     assert np.abs(defaults["f"] - before["f"]).max() > 1e-5 * np.abs(before["f"]).max()
     assert np.abs(defaults["torque"] - before["torque"]).max() > 1e-3 * np.abs(before["torque"]).max()
+
+
+def test_legacy_spin_offset_warns_and_offsets_the_spins(tmp_path):
+    # in a sheared box the shear lubrication sees both spins offset by
+    # 0.5 h_rate[5] (1 - 1/L_y) about z; at rest nothing changes
+    ai, aj, h = 0.5, 0.7, 2e-3
+    n, vi, vj, wi, wj = case(12)
+    xi = XJ + (ai + aj + h) * np.asarray(n)
+    spheres = [dict(x=xi, d=2 * ai, v=vi, w=wi), dict(x=XJ, d=2 * aj, v=vj, w=wj)]
+    gdot, L = 0.01, 20.0
+    shear = ["change_box all triclinic", "fix nve all nve/sphere",
+             f"fix shear all deform 1 xy erate {gdot} remap v"]
+    forces = {}
+    for legacy in ("no", "yes"):
+        lmp = new_lammps()
+        place_spheres(lmp, spheres, pair_style=f"pair_style lubcontact legacy_spin_offset {legacy}",
+                      pair_coeff=coeff_line(LUB_COEFFS), extra=shear)
+        lmp.command("run 0 start 0 stop 100")    # (fix deform's rate needs the run's length)
+        forces[legacy] = per_atom(lmp, "f")[0]
+        lmp.close()
+    offset = np.array([0.0, 0.0, 0.5 * gdot * L * (1 - 1 / L)])
+    nn, r, hh = ref.geometry(xi, XJ, ai, aj)
+    want = ref.lubrication(nn, hh, vi, vj, np.add(wi, offset), np.add(wj, offset), ai, aj,
+                           ETA, H_MIN, H_MAX)
+    plain = ref.lubrication(nn, hh, vi, vj, wi, wj, ai, aj, ETA, H_MIN, H_MAX)
+    assert_vec(forces["yes"], want["fn"] + want["ft"])
+    assert_vec(forces["no"], plain["f"])
+    rc, screen, _ = run_deck(sphere_commands(spheres, pair_style="pair_style lubcontact "
+                                             "legacy_spin_offset yes") + ["run 0"], tmp_path)
+    assert rc == 0, screen[-1500:]
+    assert "legacy_spin_offset yes reproduces a defect" in screen

@@ -146,7 +146,8 @@ PairStep step_of(Lubrication level, PumpForm form, bool update_history,
                  ShearVelocity shear_velocity = ShearVelocity::Surface,
                  bool lubricate_overlaps = true)
 {
-  return {level, form, series, shear_velocity, lubricate_overlaps, 0.1, 1e-3, update_history};
+  return {level, form, series, shear_velocity, lubricate_overlaps, Vec3{0.0, 0.0, 0.0}, 0.1, 1e-3,
+          update_history};
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)
@@ -229,6 +230,55 @@ TEST(PairForces, OptionsMatchTheNotesTranscription)
       }
     }
   EXPECT_GT(changed, 300);    // the options change the forces (of 600 non-default trials)
+}
+
+// legacy_spin_offset: lubricate/poly adds half the tilt rate where minus the
+// flow's spin belongs, so for xy shear at rate g in a box of height L_y the
+// spins are offset by g (L_y - 1) / 2 about z.
+TEST(LegacySpinOffset, HalfTheTiltRateLessTheFlowsSpin)
+{
+  const double g = 0.01, ly = 7.7, lz = 7.7;
+  const double h_rate[6] = {0.0, 0.0, 0.0, 0.0, 0.0, g * ly};
+  const Vec3 xy = legacy_spin_offset(h_rate, ly, lz);
+  EXPECT_DOUBLE_EQ(xy.z, 0.5 * g * (ly - 1.0));
+  EXPECT_EQ(xy.x, 0.0);
+  EXPECT_EQ(xy.y, 0.0);
+  const double xz_yz[6] = {0.0, 0.0, 0.0, g * lz, g * lz, 0.0};
+  const Vec3 other = legacy_spin_offset(xz_yz, ly, lz);
+  EXPECT_DOUBLE_EQ(other.x, 0.5 * g * (lz - 1.0));     // u_y = g z: flow spin -g/2 about x
+  EXPECT_DOUBLE_EQ(other.y, -0.5 * g * (lz - 1.0));    // u_x = g z: flow spin +g/2 about y
+  const double none[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(legacy_spin_offset(none, ly, lz).z, 0.0);
+}
+
+// The offset acts as if both spheres spun faster by it, in the shear
+// lubrication only: the contact and the pump are those without it.
+TEST(LegacySpinOffset, ActsOnTheShearLubricationOnly)
+{
+  std::mt19937 gen(5);
+  PairStep offset_step = step_of(Lubrication::Full, PumpForm::Seed, false);
+  const PairStep plain = offset_step;
+  const Vec3 spin{0.01, -0.02, 0.03};
+  offset_step.lubrication_spin_offset = spin;
+  const PairModel m = model_of(BASE, 0.43, 0.6, plain);
+  int lubricated = 0, touching = 0;
+  for (int trial = 0; trial < 400; trial++) {
+    RandomPair p = random_pair(gen, 0.43, 0.6);
+    const PairResult<double> got = pair_forces(p.state(), m, offset_step);
+    const PairResult<double> without = pair_forces(p.state(), m, plain);
+    RandomPair spun = p;
+    spun.wi = spun.wi + spin;
+    spun.wj = spun.wj + spin;
+    const PairResult<double> faster = pair_forces(spun.state(), m, plain);
+    expect_close(got.flub_t, wide(faster.flub_t), 1e-14, "shear lubrication", trial);
+    expect_close(got.fc_t, wide(without.fc_t), 0.0, "tangential contact", trial);
+    EXPECT_EQ(got.flub_n, without.flub_n);
+    lubricated += (got.h > 0.0);
+    touching += (got.h < 0.0);
+    if (got.h > 0.0) expect_close(got.torque_i, wide(faster.torque_i), 1e-13, "torque_i", trial);
+  }
+  EXPECT_GT(lubricated, 100);
+  EXPECT_GT(touching, 50);
 }
 
 // Swapping i and j gives the opposite force and exchanges the torques.

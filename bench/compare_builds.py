@@ -4,6 +4,7 @@
                                              [--phi 0.54] [--repeats 5] [--steps 2000]
                                              [--kernels auto generic simd] [--together]
                                              [--model lubcontact|lubcontact-contact|...]
+                                             [--cpu N]
 
 Each BUILD_DIR is a CMake build folder holding lmp_lubcontact (configure a
 second one from another checkout or with other flags). Their runs of the same
@@ -19,7 +20,10 @@ With --together and two builds, each repeat runs the two builds' decks at the
 same time, one on each core, so that the host's slow and fast spells hit both
 alike; it also prints the median and range over the repeats of the second
 build's pair time over the first's, steadier than the ratio of the medians
-of runs made one after the other.
+of runs made one after the other. That holds only while the two cores are
+alike: on a host whose cores differ in speed (this one's did, by half, in
+the spells of one session) the ratio follows which build landed on which
+core, and --cpu N (every run on CPU N, one after the other) is the way.
 """
 
 import argparse
@@ -44,11 +48,17 @@ def main(argv=None):
                         help="values of pair_style lubcontact's kernel keyword to run each build with")
     parser.add_argument("--model", default="lubcontact",
                         help="the pair model timed (a model of bench/lcbench.py)")
+    parser.add_argument("--cpu", type=int, default=None,
+                        help="run everything on this CPU only, one run after the other")
     parser.add_argument("--together", action="store_true",
                         help="run the two builds at the same time, one per core")
     args = parser.parse_args(argv)
     if args.together and (len(args.builds) != 2 or len(args.kernels) != 1):
         parser.error("--together compares two builds, with one kernel value")
+    if args.cpu is not None:
+        if args.together:
+            parser.error("--cpu runs one after the other: not with --together")
+        os.sched_setaffinity(0, {args.cpu})    # the runs inherit it
     launchers = [os.path.join(os.path.abspath(b), "lmp_lubcontact") for b in args.builds]
     for exe in launchers:
         if not os.access(exe, os.X_OK):

@@ -409,6 +409,25 @@ def test_pair_options_reach_the_pair_style(tmp_path):
             "centre"] in lines
 
 
+def test_spin_column_and_the_legacy_spin_offset(tmp_path):
+    # in steady shear the spheres turn with the flow (spin about 1); with
+    # lubricate/poly's offset they spin up towards L_y times the flow's spin
+    steady = {}
+    for options in ("", "legacy_spin_offset yes"):
+        out = tmp_path / f"r{len(options)}.dat"
+        args = [launcher(), "-in", "in.reversal", "-log", "none", "-screen", "none",
+                "-var", "N", "100", "-var", "pre_strain", "0.3", "-var", "rest_strain", "0.05",
+                "-var", "post_strain", "0.2", "-var", "npoints", "3", "-var", "per_decade", "1",
+                "-var", "gdot", "0.01", "-var", "out", str(out),
+                "-var", "pdf_prefix", str(tmp_path / "pdf"), "-var", "pair_options", options]
+        subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(),
+                       check=True)
+        table = analysis.read_table(str(out))
+        steady[options] = table["spin"][table["phase"] == 1][-1]
+    assert 0.5 < steady[""] < 1.5
+    assert steady["legacy_spin_offset yes"] > 2.5
+
+
 def test_ramped_protocol_follows_the_strain_and_the_step_estimate(tmp_path):
     """With ramp yes the deck's rate after reversal is clamp(s/ramp_strain, floor, 1)
     of the interval's starting strain, and it runs the steps protocol_steps() says."""

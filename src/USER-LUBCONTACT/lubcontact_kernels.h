@@ -447,18 +447,10 @@ inline Vec3 legacy_spin_offset(const double h_rate[6], double ly, double lz)
 /* ---- one pair, whole ---- */
 
 // The coefficients of a type pair, in the order of pair_coeff and of
-// parameter files; unset type pairs mix those of the pure types.
+// parameter files (PairLubContact::init_one mixes unset type pairs).
 struct PairCoefficients {
   double eta, hmin, hmax, kn, kt, mu, krep;
 };
-
-inline PairCoefficients mix(const PairCoefficients &a, const PairCoefficients &b)
-{
-  // means for lengths, viscosity and friction, geometric means for stiffnesses
-  return {0.5 * (a.eta + b.eta), 0.5 * (a.hmin + b.hmin),  0.5 * (a.hmax + b.hmax),
-          std::sqrt(a.kn * b.kn), std::sqrt(a.kt * b.kt), 0.5 * (a.mu + b.mu),
-          std::sqrt(a.krep * b.krep)};
-}
 
 // What pair_forces() reads of a type pair whose spheres have radii ai, aj.
 struct PairModel {
@@ -535,7 +527,9 @@ template <class T> struct PairResult {
 
 /* Lubrication (squeeze along n, shear on the surface velocity, pump couple),
    regularised at h_min; contact (linear springs, Coulomb cap, history kept
-   in the tangent plane); repulsion, regularised like the lubrication.
+   in the tangent plane); repulsion, regularised like the lubrication.  The
+   step's series, shear_velocity, lubricate_overlaps and spin offset are the
+   pair style's alternatives for comparisons.
    Inlined always: a call would pass its many registers through memory.   */
 template <class T>
 LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const PairModel &m,

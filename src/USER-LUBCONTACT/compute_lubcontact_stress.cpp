@@ -7,6 +7,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "lubcontact_checks.h"
 #include "memory.h"
 #include "update.h"
 
@@ -24,10 +25,8 @@ ComputeLubContactStress::ComputeLubContactStress(LAMMPS *lmp, int narg, char **a
     if (key == "kinetic") {
       if (iarg + 2 > narg)
         error->all(FLERR, "compute lubcontact/stress: keyword kinetic needs yes or no");
-      const std::string value = arg[iarg + 1];
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "compute lubcontact/stress: kinetic must be yes or no, not {}", value);
-      kinetic_flag = (value == "yes");
+      kinetic_flag = LubContact::yes_no_argument(error, FLERR, "compute lubcontact/stress",
+                                                 "kinetic", arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, "compute lubcontact/stress: unknown keyword {} (expected kinetic)", key);

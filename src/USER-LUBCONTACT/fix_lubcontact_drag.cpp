@@ -28,6 +28,7 @@ using LubContact::above;
 using LubContact::at_least;
 using LubContact::check_range;
 using LubContact::numeric_argument;
+using LubContact::yes_no_argument;
 
 namespace {
 const char *const WHERE = "fix lubcontact/drag";
@@ -59,9 +60,7 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
         scale = numeric_argument(error, FLERR, WHERE, "scale", value, at_least(0.0),
                                  "or v_name");
     } else if (key == "rotation") {
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "{}: rotation must be yes or no, not {}", WHERE, value);
-      rotation = (value == "yes");
+      rotation = yes_no_argument(error, FLERR, WHERE, "rotation", value);
     } else if (key == "origin") {
       if (value != "lower" && value != "center")
         error->all(FLERR, "{}: origin must be lower or center, not {}", WHERE, value);

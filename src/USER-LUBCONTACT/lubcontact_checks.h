@@ -101,6 +101,16 @@ inline double numeric_argument(LAMMPS_NS::Error *error, const char *file, int li
   return value;
 }
 
+// A yes/no argument read from the command line: true for yes.
+inline bool yes_no_argument(LAMMPS_NS::Error *error, const char *file, int line,
+                            const std::string &where, const std::string &name,
+                            const std::string &word)
+{
+  if (word != "yes" && word != "no")
+    error->all(file, line, where + ": " + name + " must be yes or no, not " + word);
+  return word == "yes";
+}
+
 }    // namespace LubContact
 
 #endif

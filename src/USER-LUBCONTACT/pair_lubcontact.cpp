@@ -56,6 +56,7 @@ const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "",
 const bool coeff_geometric_mean[NCOEFF] = {false, false, false, true, true, false, true};
 const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
 const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
+const char *const PAIR_STYLE = "pair_style lubcontact";      // where the settings are read
 
 }    // namespace
 
@@ -391,17 +392,13 @@ void PairLubContact::settings(int narg, char **arg)
         error->all(FLERR, "pair_style lubcontact: shear_velocity must be surface or centre, not {}",
                    value);
     } else if (key == "lubricate_overlaps") {
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "pair_style lubcontact: lubricate_overlaps must be yes or no, not {}",
-                   value);
-      lubricate_overlaps = (value == "yes");
+      lubricate_overlaps =
+          LubContact::yes_no_argument(error, FLERR, PAIR_STYLE, "lubricate_overlaps", value);
     } else if (key == "legacy_spin_offset") {
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "pair_style lubcontact: legacy_spin_offset must be yes or no, not {}",
-                   value);
-      legacy_spin = (value == "yes");
+      legacy_spin =
+          LubContact::yes_no_argument(error, FLERR, PAIR_STYLE, "legacy_spin_offset", value);
     } else if (key == "overlap_limit") {
-      overlap_limit = LubContact::numeric_argument(error, FLERR, "pair_style lubcontact",
+      overlap_limit = LubContact::numeric_argument(error, FLERR, PAIR_STYLE,
                                                    "overlap_limit", value,
                                                    LubContact::above_up_to(0.0, 1.0),
                                                    "a fraction of the smaller diameter");
@@ -416,9 +413,7 @@ void PairLubContact::settings(int narg, char **arg)
         error->all(FLERR, "pair_style lubcontact: kernel must be auto, generic or simd, not {}",
                    value);
     } else if (key == "estimate") {
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "pair_style lubcontact: estimate must be yes or no, not {}", value);
-      estimate_flag = (value == "yes") ? 1 : 0;
+      estimate_flag = LubContact::yes_no_argument(error, FLERR, PAIR_STYLE, "estimate", value);
     } else {
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "

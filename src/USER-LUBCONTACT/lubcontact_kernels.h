@@ -151,7 +151,7 @@ using Resistance = ResistanceOf<double>;
 struct ResistanceCoefficients {
   double a1 = -1.0, a2 = -1.0;    // the radii they belong to (a1 <= a2)
   PumpForm form = PumpForm::Seed;
-  Series series = Series::Paper;
+  Series series = Series::JeffreyOnishi;
   double log_a1 = 0.0, log_a2 = 0.0, log_mean = 0.0;    // ln a1, ln a2, ln(s / 2)
   double sq = 0.0, sq1 = 0.0, sq2 = 0.0, sqh = 0.0;
   double sh = 0.0, shh = 0.0;
@@ -234,7 +234,7 @@ template <class T> inline T log_positive(T x)
 }
 
 inline ResistanceCoefficients resistance_coefficients(double ai, double aj, PumpForm form,
-                                                      Series series = Series::Paper)
+                                                      Series series)
 {
   ResistanceCoefficients c;
   const double a1 = (ai < aj) ? ai : aj, a2 = (ai < aj) ? aj : ai;
@@ -309,7 +309,7 @@ inline Resistance evaluate_resistance(const ResistanceCoefficients &c, double h_
 }
 
 inline Resistance pair_resistance(double ai, double aj, double h_eff, Lubrication level,
-                                  PumpForm form, Series series = Series::Paper)
+                                  PumpForm form, Series series)
 {
   return evaluate_resistance(resistance_coefficients(ai, aj, form, series), h_eff, level);
 }

@@ -75,7 +75,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
 
   lubrication = Lubrication::Full;
   pump_form = PumpForm::Seed;
-  series = Series::Paper;
+  series = Series::JeffreyOnishi;
   shear_velocity = ShearVelocity::Surface;
   lubricate_overlaps = true;
   legacy_spin = false;

@@ -70,7 +70,7 @@ def jo_squeeze_and_shear(ai, aj, h_eff):
     return ai * xa, ai * ya
 
 
-def resistances(ai, aj, h_eff, level="full", form="seed", series="paper"):
+def resistances(ai, aj, h_eff, level="full", form="seed", series="jeffrey/onishi"):
     """Pair coefficients (squeeze [length], shear [length], pump [length^3]),
     each the mean of the series written from i's side and from j's side
     (series 'jeffrey/onishi': squeeze and shear from i's side, which equals
@@ -106,7 +106,7 @@ def surface_velocity(n, vi, vj, wi, wj, ai, aj):
 
 
 def lubrication(n, h, vi, vj, wi, wj, ai, aj, eta, h_min, h_max, level="full", form="seed",
-                series="paper", shear_velocity="surface", lubricate_overlaps=True):
+                series="jeffrey/onishi", shear_velocity="surface", lubricate_overlaps=True):
     """Lubrication force on i, its normal and tangential parts, and the
     torques on i and j.
       F_i = -6 pi eta [ a_sq (dv.n) n + a_sh (I - nn) dv ]

@@ -46,7 +46,7 @@ def two_spheres(ai, aj, n, h, vi=(0, 0, 0), vj=(0, 0, 0), wi=(0, 0, 0), wj=(0, 0
 
 
 def expected(out, ai, aj, vi, vj, wi, wj, coeffs=LUB_COEFFS, level="full", form="seed",
-             series="paper"):
+             series="jeffrey/onishi"):
     n, r, h = ref.geometry(out["x"][0], out["x"][1], ai, aj)
     return ref.lubrication(n, h, vi, vj, wi, wj, ai, aj, coeffs[0], coeffs[1], coeffs[2],
                            level, form, series)
@@ -160,23 +160,23 @@ def test_general_motion(beta, h, form):
     assert_vec(out["torque"][1], want["tj"])
 
 
+@pytest.mark.parametrize("series,other", [("jeffrey/onishi", "paper"), ("paper", "jeffrey/onishi")])
 @pytest.mark.parametrize("beta", RATIOS)
 @pytest.mark.parametrize("h", [1e-4, 2e-3, 2e-2])
-def test_series_jeffrey_onishi(beta, h):
+def test_series(beta, h, series, other):
     ai, aj = 0.5, 0.5 * beta
     n, vi, vj, wi, wj = case(int(1000 * beta + 1e5 * h))
-    out = two_spheres(ai, aj, n, h, vi, vj, wi, wj,
-                      style="pair_style lubcontact series jeffrey/onishi")
-    want = expected(out, ai, aj, vi, vj, wi, wj, series="jeffrey/onishi")
+    out = two_spheres(ai, aj, n, h, vi, vj, wi, wj, style=f"pair_style lubcontact series {series}")
+    want = expected(out, ai, aj, vi, vj, wi, wj, series=series)
     assert_vec(out["f"][0], want["f"])
     assert np.array_equal(out["f"][1], -out["f"][0])
     assert_vec(out["torque"][0], want["ti"])
     assert_vec(out["torque"][1], want["tj"])
-    paper = expected(out, ai, aj, vi, vj, wi, wj)
+    alternative = expected(out, ai, aj, vi, vj, wi, wj, series=other)
     if beta == 1.0:    # equal spheres: one series
-        assert_vec(want["f"], paper["f"], rtol=1e-13)
+        assert_vec(want["f"], alternative["f"], rtol=1e-13)
     else:              # so that the test above can tell the two apart
-        assert np.abs(want["f"] - paper["f"]).max() > 1e-5 * np.abs(paper["f"]).max()
+        assert np.abs(want["f"] - alternative["f"]).max() > 1e-5 * np.abs(alternative["f"]).max()
 
 
 @pytest.mark.parametrize("beta", RATIOS)
@@ -394,12 +394,12 @@ def test_virial_of_one_pair(newton):
 
 def test_restart_keeps_the_series_and_pump_forms(tmp_path):
     # read_restart restores the style with its settings: the forces after it
-    # are those of series jeffrey/onishi and pump kim/karrila, not the defaults
+    # are those of series paper and pump kim/karrila, not the defaults
     ai, aj, h = 0.5, 0.7, 2e-3
     n, vi, vj, wi, wj = case(9)
     xi = XJ + (ai + aj + h) * np.asarray(n)
     spheres = [dict(x=xi, d=2 * ai, v=vi, w=wi), dict(x=XJ, d=2 * aj, v=vj, w=wj)]
-    style = "pair_style lubcontact series jeffrey/onishi pump kim/karrila"
+    style = "pair_style lubcontact series paper pump kim/karrila"
     path = str(tmp_path / "pair.restart")
     lmp = new_lammps()
     place_spheres(lmp, spheres, pair_style=style, pair_coeff=coeff_line(LUB_COEFFS))

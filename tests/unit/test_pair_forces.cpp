@@ -142,7 +142,7 @@ RandomPair random_pair(std::mt19937 &gen, double ai, double aj)
 }
 
 PairStep step_of(Lubrication level, PumpForm form, bool update_history,
-                 Series series = Series::Paper,
+                 Series series = Series::JeffreyOnishi,
                  ShearVelocity shear_velocity = ShearVelocity::Surface,
                  bool lubricate_overlaps = true)
 {

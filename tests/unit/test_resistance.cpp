@@ -119,7 +119,8 @@ TEST(Series, ReynoldsLimitEqualSpheres)
     double prev = INFINITY;
     for (double xi : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
       const double h = xi * a;
-      const Resistance r = pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed);
+      const Resistance r =
+          pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
       const ld F = 6.0L * PI_L * eta * r.squeeze * V;
       const ld F_reynolds = 1.5L * PI_L * eta * a * a * V / h;
       const double d = static_cast<double>(F / F_reynolds - 1.0L);
@@ -145,11 +146,13 @@ TEST(PairResistance, SymmetricUnderSwapBitwise)
   for (double h : {1e-5, 5e-4, 1e-3, 1e-2, 0.03, 0.06}) {
     for (PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila}) {
       for (Lubrication lev : {Lubrication::Squeeze, Lubrication::Full}) {
-        const Resistance r1 = pair_resistance(ai, aj, h, lev, form);
-        const Resistance r2 = pair_resistance(aj, ai, h, lev, form);
-        EXPECT_EQ(r1.squeeze, r2.squeeze) << "h=" << h;
-        EXPECT_EQ(r1.shear, r2.shear) << "h=" << h;
-        EXPECT_EQ(r1.pump, r2.pump) << "h=" << h;
+        for (Series series : {Series::Paper, Series::JeffreyOnishi}) {
+          const Resistance r1 = pair_resistance(ai, aj, h, lev, form, series);
+          const Resistance r2 = pair_resistance(aj, ai, h, lev, form, series);
+          EXPECT_EQ(r1.squeeze, r2.squeeze) << "h=" << h;
+          EXPECT_EQ(r1.shear, r2.shear) << "h=" << h;
+          EXPECT_EQ(r1.pump, r2.pump) << "h=" << h;
+        }
       }
     }
   }
@@ -170,8 +173,10 @@ TEST(PairResistance, UnequalIsMeanOfBothSides)
                                  std::pow((ld)dj, 3) * ref_pump_seed(dj, di, h));
       const ld pu_kk = 0.5L * (std::pow((ld)di, 3) * ref_pump_kk(di, dj, h) +
                                std::pow((ld)dj, 3) * ref_pump_kk(dj, di, h));
-      const Resistance rs = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed);
-      const Resistance rk = pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::KimKarrila);
+      const Resistance rs =
+          pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
+      const Resistance rk =
+          pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::KimKarrila, Series::Paper);
       EXPECT_LT(rel(rs.squeeze, sq), kRelTol) << "h/a=" << g;
       EXPECT_LT(rel(rs.shear, sh), kRelTol) << "h/a=" << g;
       EXPECT_LT(rel(rs.pump, pu_seed), kRelTol) << "h/a=" << g;
@@ -194,8 +199,10 @@ TEST(PairResistance, EqualSpheresEqualOneSidedSeries)
     for (double g : kGapOverA) {
       const double h = g * a;
       const double xi = h / a, L = -std::log(xi);
-      const Resistance rs = pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed);
-      const Resistance rk = pair_resistance(a, a, h, Lubrication::Full, PumpForm::KimKarrila);
+      const Resistance rs =
+          pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
+      const Resistance rk =
+          pair_resistance(a, a, h, Lubrication::Full, PumpForm::KimKarrila, Series::Paper);
       const double d3 = 8.0 * a * a * a;
       // the one-sided series (mean of two identical numbers), to round-off ...
       EXPECT_LT(rel(rs.squeeze, squeeze_series(a, 1.0, xi, L)), 1e-14);
@@ -215,7 +222,7 @@ TEST(PairResistance, EqualSpheresEqualOneSidedSeries)
 TEST(PairResistance, LevelNoneGivesZeros)
 {
   for (PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila}) {
-    const Resistance r = pair_resistance(0.5, 0.7, 1e-3, Lubrication::None, form);
+    const Resistance r = pair_resistance(0.5, 0.7, 1e-3, Lubrication::None, form, Series::Paper);
     EXPECT_EQ(r.squeeze, 0.0);
     EXPECT_EQ(r.shear, 0.0);
     EXPECT_EQ(r.pump, 0.0);
@@ -226,8 +233,9 @@ TEST(PairResistance, LevelSqueezeKeepsOnlySqueeze)
 {
   for (double h : {1e-4, 1e-3, 2e-2}) {
     for (PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila}) {
-      const Resistance rsq = pair_resistance(0.5, 0.7, h, Lubrication::Squeeze, form);
-      const Resistance rf = pair_resistance(0.5, 0.7, h, Lubrication::Full, form);
+      const Resistance rsq =
+          pair_resistance(0.5, 0.7, h, Lubrication::Squeeze, form, Series::Paper);
+      const Resistance rf = pair_resistance(0.5, 0.7, h, Lubrication::Full, form, Series::Paper);
       EXPECT_EQ(rsq.squeeze, rf.squeeze);
       EXPECT_GT(rsq.squeeze, 0.0);
       EXPECT_EQ(rsq.shear, 0.0);
@@ -243,8 +251,9 @@ TEST(PairResistance, PumpFormSelectsSeries)
   // Same squeeze and shear; the pump differs, and only the KK form has the
   // eq 9.27 value.  For equal spheres, leading order: seed L/8, KK L/5 (x d^3).
   const double a = 0.5, h = 1e-6;
-  const Resistance rs = pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed);
-  const Resistance rk = pair_resistance(a, a, h, Lubrication::Full, PumpForm::KimKarrila);
+  const Resistance rs = pair_resistance(a, a, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
+  const Resistance rk =
+      pair_resistance(a, a, h, Lubrication::Full, PumpForm::KimKarrila, Series::Paper);
   EXPECT_EQ(rs.squeeze, rk.squeeze);
   EXPECT_EQ(rs.shear, rk.shear);
   const double L = std::log(a / h);
@@ -259,9 +268,9 @@ TEST(PairResistance, PositiveAndDecreasingWithGap)
   const double pairs[][2] = {{0.5, 0.5}, {0.5, 0.7}, {0.7, 0.7}};
   for (const auto &p : pairs) {
     for (PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila}) {
-      Resistance prev = pair_resistance(p[0], p[1], 1e-5, Lubrication::Full, form);
+      Resistance prev = pair_resistance(p[0], p[1], 1e-5, Lubrication::Full, form, Series::Paper);
       for (double h = 2e-5; h <= 0.06; h *= 1.3) {
-        const Resistance r = pair_resistance(p[0], p[1], h, Lubrication::Full, form);
+        const Resistance r = pair_resistance(p[0], p[1], h, Lubrication::Full, form, Series::Paper);
         EXPECT_GT(r.squeeze, 0.0);
         EXPECT_GT(r.shear, 0.0);
         EXPECT_GT(r.pump, 0.0);

@@ -4,12 +4,15 @@
 
 #include "compute_lubcontact_micro.h"
 
+#include "domain.h"
 #include "error.h"
+#include "input.h"
 #include "lubcontact_checks.h"
 #include "group.h"
 #include "math_eigen.h"
 #include "memory.h"
 #include "update.h"
+#include "variable.h"
 
 #include <climits>
 #include <cmath>
@@ -21,7 +24,7 @@ using namespace LAMMPS_NS;
 static const char *const WHERE = "compute lubcontact/micro";
 
 ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg) :
-    ComputeLubContact(lmp, narg, arg), fc_min(0.0), nbins(0), pdf_lo(0.0), pdf_hi(0.0),
+    ComputeLubContact(lmp, narg, arg), fc_min(0.0), stress_min(0.0), nbins(0), pdf_lo(0.0), pdf_hi(0.0),
     pdf(nullptr), array_step(-1)
 {
   using namespace LubContact;    // the argument checks
@@ -32,6 +35,16 @@ ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg
       if (iarg + 2 > narg)
         error->all(FLERR, "compute lubcontact/micro: keyword fc_min needs a force value");
       fc_min = numeric_argument(error, FLERR, WHERE, "fc_min", arg[iarg + 1], at_least(0.0));
+      iarg += 2;
+    } else if (key == "stress_min") {
+      if (iarg + 2 > narg)
+        error->all(FLERR, "compute lubcontact/micro: keyword stress_min needs a stress value "
+                          "or v_name");
+      if (std::strncmp(arg[iarg + 1], "v_", 2) == 0 && arg[iarg + 1][2] != '\0')
+        stress_min_variable = arg[iarg + 1] + 2;
+      else
+        stress_min = numeric_argument(error, FLERR, WHERE, "stress_min", arg[iarg + 1],
+                                      at_least(0.0));
       iarg += 2;
     } else if (key == "pdf") {
       if (iarg + 4 > narg)
@@ -49,7 +62,7 @@ ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg
       check_range(error, FLERR, WHERE, "pdf h_hi - h_lo", pdf_hi - pdf_lo, above(0.0));
       iarg += 4;
     } else {
-      error->all(FLERR, "compute lubcontact/micro: unknown keyword {} (expected fc_min or pdf)",
+      error->all(FLERR, "compute lubcontact/micro: unknown keyword {} (expected fc_min, stress_min or pdf)",
                  key);
     }
   }
@@ -77,6 +90,33 @@ ComputeLubContactMicro::~ComputeLubContactMicro()
   memory->destroy(pdf);
 }
 
+void ComputeLubContactMicro::init()
+{
+  ComputeLubContact::init();
+  if (stress_min_variable.empty()) return;
+  stress_min_index = input->variable->find(stress_min_variable.c_str());
+  if (stress_min_index < 0)
+    error->all(FLERR, "{}: variable {} of keyword stress_min does not exist", WHERE,
+               stress_min_variable);
+  if (!input->variable->equalstyle(stress_min_index))
+    error->all(FLERR, "{}: variable {} of keyword stress_min must be equal-style", WHERE,
+               stress_min_variable);
+}
+
+// A variable threshold is evaluated once per observed pass, before its pairs.
+bool ComputeLubContactMicro::begin_pass(bigint step, bool setup)
+{
+  if (!ComputeLubContact::begin_pass(step, setup)) return false;
+  if (!stress_min_variable.empty()) {
+    stress_min = input->variable->compute_equal(stress_min_index);
+    LubContact::check_range(error, FLERR, WHERE,
+                            "stress_min (variable " + stress_min_variable + ")", stress_min,
+                            LubContact::at_least(0.0));
+  }
+  volume = domain->xprd * domain->yprd * domain->zprd;
+  return true;
+}
+
 void ComputeLubContactMicro::reset_sums()
 {
   std::memset(sums, 0, sizeof(sums));
@@ -92,7 +132,10 @@ void ComputeLubContactMicro::observe(const LubContactPairRecord &p)
   for (int m = 0; m < 6; m++) sums[S_NN + m] += w * p.n[VOIGT_ROW[m]] * p.n[VOIGT_COL[m]];
   if (p.contact) {
     const double fc_t2 = p.fc_t[0] * p.fc_t[0] + p.fc_t[1] * p.fc_t[1] + p.fc_t[2] * p.fc_t[2];
-    if (std::sqrt(p.fc_n * p.fc_n + fc_t2) > fc_min) {
+    const double fc = std::sqrt(p.fc_n * p.fc_n + fc_t2);
+    // the contact's stress, |r| |F| / V, as Ness & Sun threshold it
+    const double r = std::sqrt(p.del[0] * p.del[0] + p.del[1] * p.del[1] + p.del[2] * p.del[2]);
+    if (fc > fc_min && r * fc > stress_min * volume) {
       sums[S_NC] += w;
       for (int m = 0; m < 6; m++) sums[S_NCNN + m] += w * p.n[VOIGT_ROW[m]] * p.n[VOIGT_COL[m]];
     }

@@ -15,6 +15,7 @@ ComputeStyle(lubcontact/micro,ComputeLubContactMicro);
 
 #include "compute_lubcontact.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -40,12 +41,18 @@ class ComputeLubContactMicro : public ComputeLubContact {
 
   ComputeLubContactMicro(class LAMMPS *, int, char **);
   ~ComputeLubContactMicro() override;
+  void init() override;
+  bool begin_pass(bigint step, bool setup) override;
   void compute_vector() override;
   void compute_array() override;
   void observe(const LubContactPairRecord &pair) override;
 
  protected:
   double fc_min;                 // contact force a contact must exceed to count in Z_c
+  double stress_min;             // and the stress |r| |F| / V it must exceed
+  std::string stress_min_variable;    // equal-style variable giving stress_min, or empty
+  int stress_min_index = -1;
+  double volume = 0.0;           // of the box, at the pass
   int nbins;                     // PDF(h) bins (0: no array)
   double pdf_lo, pdf_hi;
   // local sums, in this order (reduced together)

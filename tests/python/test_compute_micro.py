@@ -18,8 +18,9 @@ import pytest
 
 from conftest import fmt, new_lammps
 from test_compute_stress import (CLUSTER_COEFFS, DENSE_COEFFS, DENSE_FC_MIN, DENSE_PDF,
-                                 HIST_STEPS, assert_close, dense_data, dense_one_step,
-                                 global_array, global_vector, reference_records, run_cluster)
+                                 HIST_STEPS, assert_close, cluster_commands, dense_data,
+                                 dense_one_step, global_array, global_vector, reference_records,
+                                 run_cluster)
 
 __all__ = ["dense_data"]    # the module-scoped fixture, shared with the stress tests
 
@@ -52,13 +53,20 @@ def _principal_and_angle(a):
     return np.sort(values)[::-1], angle
 
 
-def micro_vector(records, natoms, fc_min, h_min, group=None):
+def contact_stress(record, volume):
+    """|r| |F^c| / V of a pair: the stress that stress_min compares with."""
+    return (np.linalg.norm(record["delta"]) * np.linalg.norm(record["f_con_n"] + record["f_con_t"])
+            / volume)
+
+
+def micro_vector(records, natoms, fc_min, h_min, group=None, stress_min=0.0, volume=1.0):
     """Expected global vector of compute lubcontact/micro."""
     if group is not None:
         records = [r for r in records if r["i"] in group and r["j"] in group]
     npairs = len(records)
     counted = [r for r in records
-               if r["h"] < 0.0 and np.linalg.norm(r["f_con_n"] + r["f_con_t"]) > fc_min]
+               if r["h"] < 0.0 and np.linalg.norm(r["f_con_n"] + r["f_con_t"]) > fc_min
+               and contact_stress(r, volume) > stress_min]
     out = np.zeros(NENTRY)
     out[Z_C] = 2.0 * len(counted) / natoms
     out[Z_HMIN] = 2.0 * sum(r["h"] < h_min for r in records) / natoms
@@ -132,6 +140,36 @@ def test_cluster_every_entry(tilted, newton, steps):
     # the PDF integrates to one over its range
     for cid, (lo, hi, nbins) in CLUSTER_PDF.items():
         assert np.sum(arrays[cid][:, 1]) * (hi - lo) / nbins == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("tilted", [False, True], ids=["orthogonal", "tilted"])
+def test_cluster_stress_min_counts_contacts_above_a_stress(tilted):
+    # Ness & Sun's threshold: a contact counts if |r| |F| / V exceeds it;
+    # between the cluster's two contacts' stresses it keeps one of them, as a
+    # number and as an equal-style variable (evaluated at each pass)
+    _, xw, d, v, w, _, cell = cluster_commands(tilted, "on")
+    recs = reference_records(xw, v, w, d / 2, cell, CLUSTER_COEFFS, history_steps=HIST_STEPS)
+    volume = abs(np.linalg.det(cell))
+    low, high = sorted(contact_stress(r, volume) for r in recs if r["h"] < 0)
+    middle = math.sqrt(low * high)
+    lmp, *_ = run_cluster(tilted, "on", HIST_STEPS,
+                          [f"compute MS all lubcontact/micro stress_min {middle!r}",
+                           f"variable s equal {middle!r}",
+                           "compute MV all lubcontact/micro stress_min v_s",
+                           "compute MB all lubcontact/micro stress_min v_s fc_min 1000"])
+    by_number, by_variable = global_vector(lmp, "MS"), global_vector(lmp, "MV")
+    both = global_vector(lmp, "MB")
+    lmp.command(f"variable s equal {0.5 * low!r}")
+    lmp.command("run 0")
+    lowered = global_vector(lmp, "MV")
+    lmp.close()
+    h_min = CLUSTER_COEFFS["h_min"]
+    expected = micro_vector(recs, 6, 0.0, h_min, stress_min=middle, volume=volume)
+    assert_close(by_number, expected, rtol=1e-11, floor=1e-14, what="stress_min number")
+    assert np.array_equal(by_variable, by_number)
+    assert by_number[Z_C] == pytest.approx(2 / 6)
+    assert both[Z_C] == 0.0                      # and fc_min still applies
+    assert lowered[Z_C] == pytest.approx(2 * 2 / 6)    # the variable's new value
 
 
 def test_cluster_group_counts_and_normalisation():

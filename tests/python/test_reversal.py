@@ -68,8 +68,9 @@ def test_peak_minimum_and_value_at_after_reversal():
         analysis.peak(rev["strain"], rev["s"], lo=10.0)
 
 
-def test_measurements_find_the_shapes_of_a_synthetic_reversal():
-    # a made-up ensemble mean with the paper's shapes at known strains
+def synthetic_reversal(contact=0.6):
+    """A made-up ensemble mean with the paper's shapes at known strains; contact: the
+    steady contact share of the shear stress."""
     pre = np.linspace(0.1, 2.0, 20)
     rest = np.linspace(0.05, 0.5, 10)
     post = np.logspace(-5, np.log10(3.0), 40)
@@ -82,7 +83,7 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     table.update(
         s=np.r_[np.ones(n1), np.zeros(n2), 0.4 + 0.5 * bump + 0.6 * recovery - 0.2 * dip],
         s_l=np.r_[0.4 * np.ones(n1), np.zeros(n2), 0.4 + 0.3 * bump],
-        s_c=np.r_[0.6 * np.ones(n1), np.zeros(n2), 0.6 * recovery],
+        s_c=np.r_[contact * np.ones(n1), np.zeros(n2), 0.6 * recovery],
         s_lo=np.r_[0.2 * np.ones(n1), np.zeros(n3 + n2)], s_lc=np.r_[0.2 * np.ones(n1), np.zeros(n3 + n2)],
         P=np.r_[np.ones(n1), np.zeros(n2 + n3)], P_c=np.r_[0.9 * np.ones(n1), np.zeros(n2 + n3)],
         P_l=np.r_[0.1 * np.ones(n1), np.zeros(n2), -0.2 * bump],
@@ -91,6 +92,11 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
         A_xy=np.r_[-0.02 * np.ones(n1 + n2), -0.02 + 0.04 * recovery],
         s_r=np.r_[0.3 * np.ones(n1), np.zeros(n2 + n3)],
         h=np.r_[0.006 * np.ones(n1), np.linspace(0.006, 0.008, n2), 0.006 * np.ones(n3)])
+    return table, post, bump, dip, (n1, n2, n3)
+
+
+def test_measurements_find_the_shapes_of_a_synthetic_reversal():
+    table, post, bump, dip, (n1, n2, n3) = synthetic_reversal()
     m = reversal.measurements(table, settings=None)
     assert m["contact_share"] == pytest.approx(0.6)
     assert m["s_l_peak_strain"] == pytest.approx(1e-3, rel=0.35)
@@ -111,6 +117,66 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     assert m["h_steady"] == pytest.approx(0.006)
     assert m["h_end_rest"] == pytest.approx(0.008)
     assert m["s_end_share"] == pytest.approx(0.4 + 0.6 * (1 - np.exp(-6.0)) + 0.5 * bump[-1] - 0.2 * dip[-1])
+
+
+def test_estimates_are_mean_and_standard_error_over_realisations():
+    tables = [synthetic_reversal(c)[0] for c in (0.5, 0.55, 0.65, 0.7)]
+    est = reversal.report.estimates(tables)
+    assert est["contact_share"].mean == pytest.approx(0.6)
+    assert est["contact_share"].se == pytest.approx(np.std([0.5, 0.55, 0.65, 0.7], ddof=1) / 2)
+    assert est["contact_share"].n == 4 and not est["contact_share"].log
+    # strains: geometric mean, SE in decades
+    assert est["s_l_peak_strain"].log
+    assert 10 ** est["s_l_peak_strain"].mean == pytest.approx(1e-3, rel=0.35)
+    assert est["s_l_peak_strain"].se == 0.0
+
+
+def test_shown_needs_the_papers_value_within_two_standard_errors_and_its_precision(monkeypatch):
+    report = reversal.report
+    contacts = (0.5, 0.55, 0.65, 0.7)                 # mean 0.6, SE 0.0456
+    tables = [synthetic_reversal(c)[0] for c in contacts]
+    mean, _ = analysis.average_tables(tables)
+    se = np.std(contacts, ddof=1) / 2
+    criterion = report.CRITERIA["steady_contact"]
+
+    def row(paper_value, precision):
+        paper = report.Paper(paper_value, precision)
+        monkeypatch.setitem(report.CRITERIA, "steady_contact",
+                            criterion._replace(paper=dict(contact_share=paper)))
+        rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+        return next(r for r in rows if r[0] == criterion.shape)
+
+    # a paper value 1 SE off the measured mean is inside 2 SE, 3 SE off is not, when the
+    # paper's own precision is tiny; a precision of 2 SE brings 3 SE back in
+    assert row(0.6 + 1 * se, 1e-6)[-1]
+    assert not row(0.6 + 3 * se, 1e-6)[-1]
+    assert not row(0.6 - 3 * se, 1e-6)[-1]
+    assert row(0.6 + 3 * se, 2 * se)[-1]
+    shape, measured, paper, _ = row(0.65, 0.01)
+    assert measured == f"0.6 ± {se:.2g}" and paper == "0.65 ± 0.01"
+    # with the table's own reading (0.6 ± 0.1) the synthetic ensemble shows it
+    monkeypatch.setitem(report.CRITERIA, "steady_contact", criterion)
+    rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+    assert dict((r[0], r[-1]) for r in rows)[criterion.shape]
+
+
+def test_figure1_shapes_with_realisations_at_two_rates():
+    tables = [synthetic_reversal(c)[0] for c in (0.55, 0.65)]
+    mean, _ = analysis.average_tables(tables)
+    rows = reversal.report.figure1_shapes({0.0005: mean, 0.001: mean}, None,
+                                          {0.0005: tables, 0.001: tables})
+    names = ["steady_contact", "steady_Zc", "steady_P", "steady_open_close", "rest_Zc",
+             "rest_fabric", "reversal_resumes", "reversal_surge", "reversal_Zhmin",
+             "reversal_P_l", "reversal_A_sign", "reversal_recovers", "reversal_minimum",
+             "rate_collapse"]
+    assert [r[0] for r in rows] == [reversal.report.CRITERIA[n].shape for n in names]
+    shown_by = {n: r[-1] for n, r in zip(names, rows)}
+    # the synthetic shapes sit at the paper's values (Z_c 1.5, sigma^l at 1e-4 steady, a
+    # surge of 1.75 x at 1e-3, Z_hmin's minimum at 1e-2)
+    assert all(shown_by[n] for n in ("steady_contact", "steady_Zc", "reversal_resumes",
+                                     "reversal_surge", "reversal_Zhmin", "rate_collapse"))
+    assert all(" ± " in r[1] for r in rows)
+    assert rows[-1][1].startswith("max difference 0.00 ± 0")
 
 
 def test_first_crossing_interpolates():
@@ -290,7 +356,7 @@ def shape_measurements(**by_label):
 
 
 def shown(shapes):
-    return [flag for _, _, flag in shapes]
+    return [row[-1] for row in shapes]
 
 
 def test_sweep_shapes_hmin():

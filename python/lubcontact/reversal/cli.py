@@ -44,12 +44,12 @@ from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
 
 def run_ensembles(cases, settings, jobs, outdir, reuse, resume):
-    """Run (or with reuse read) and average every case; returns (means, wall seconds
-    of the runs or None when nothing ran here)."""
+    """Run (or with reuse read) and average every case; returns (means, {key: the
+    realisations' tables}, wall seconds of the runs or None when nothing ran here)."""
     t0 = time.time()
     tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume)
     walls = None if reuse else time.time() - t0
-    return runner.average_cases(cases, tables, outdir), walls
+    return runner.average_cases(cases, tables, outdir), tables, walls
 
 
 def cost_file(out, path=None):
@@ -67,7 +67,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
                   dir=os.path.join(out, f"gdot_{r:g}"),
                   image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
              for r in rates]
-    means, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
+    means, tables, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
                               label=f"St {stokes_number(c['rate']):g}") for c in cases}
@@ -80,7 +80,8 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
             cost = json.load(f)
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
-                                 figures.snapshots(out), cost)
+                                 figures.snapshots(out), cost,
+                                 {r: tables[f"gdot_{r:g}"] for r in rates})
 
 
 def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False):
@@ -94,14 +95,14 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=Fal
                           rate=rate, extra=list(extra) + ["-var", "set", set_name],
                           dir=os.path.join(fdir, key)))
     os.makedirs(fdir, exist_ok=True)
-    means, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume)
+    means, tables, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
                               pdf=figures.case_pdfs(c["dir"], seeds)) for c in cases}
     keys = [c["key"] for c in cases]
     panels = figures.fig3_panels(keys) if figure == "3" else figures.sweep_panels(figure, keys)
     paths = figures.draw(panels, sources, keys, out)
-    return report.sweep_report(figure, cases, means, settings, scale, out, paths, walls)
+    return report.sweep_report(figure, cases, means, settings, scale, out, paths, walls, tables)
 
 
 def apply_overrides(settings, overrides):

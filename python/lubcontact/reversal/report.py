@@ -1,10 +1,22 @@
-"""The reports: the shapes of physics-notes section 7 measured on the ensemble
-means, as DIR/report.md (Fig. 1) and DIR/report_fig<F>.md (the sweeps).
+"""The reports: the shapes of physics-notes section 7 measured on the ensembles,
+as DIR/report.md (Fig. 1) and DIR/report_fig<F>.md (the sweeps).
 
 What a run must show to reproduce the paper is the table CRITERIA below, one
 entry per shape with its thresholds and the statement of the physics notes it
 tests (physics-notes.md of the project's design notes, shared/design/ beside
 the repository; "7 Reversal" is the item "Reversal" of its section 7).
+
+Every number of measurements() is measured on each realisation as well as on
+the ensemble mean; estimates() gives their mean ± standard error over the
+realisations (ddof 1, / sqrt(n); strains in decades, as their geometric mean).
+Where the paper states a value, the criterion's `paper` gives it with the
+precision it is stated to (Paper: value ± precision, or for strains value
+within a factor), and the shape is shown when the paper's value lies within
+the measured mean ± (2 SE + that precision) (agrees()); the row prints the
+realisations' mean ± SE and the paper's value.  Qualitative shapes (signs,
+orderings, monotonicity, a maximum rather than the tail of a decay) are decided
+on the ensemble mean by their `limits` as before, and print that value with
+the realisations' standard error of it.
 """
 
 import os
@@ -12,49 +24,67 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import analysis
+from .. import analysis, compare
 from .accuracy import benchmark_accuracy_text
 from .cost import cost_text
 from .protocol import SWEEPS, stokes_number
 
 
+class Paper(NamedTuple):
+    """A value the paper states, and the precision it states it to: value ± precision,
+    or with log (a strain) value within a factor `precision`."""
+    value: float
+    precision: float
+    log: bool = False
+
+
 class Criterion(NamedTuple):
-    shape: str      # the reports' wording
-    limits: dict    # the thresholds that decide whether a run shows it
+    shape: str      # the reports' wording (with the reading of the paper's words)
+    limits: dict    # the thresholds of its qualitative part
     notes: str      # the physics-notes statement it tests
+    paper: dict = {}    # {measurements() key: Paper} of the values the paper states
 
 
 # A sigma^l surge after reversal: a maximum over the strains of window, above
-# everything before the window by more than `above` and above steady by `peak` x
-# (the wording of "reversal_surge" states these numbers).
+# everything before the window by more than `above` (the qualitative part of
+# "reversal_surge"); below `peak` x steady a sigma^l peak counts as lost.
 SURGE = dict(window=(2e-4, 0.1), above=0.2, peak=1.2)
+# the strains over which measurements() averages sigma^l after reversal (its plateau)
+PLATEAU = (3e-4, 1e-2)
 
 CRITERIA = {
-    # Fig. 1, on the ensemble mean of the scale's fastest rate
+    # Fig. 1, at the scale's fastest rate
     "steady_contact": Criterion(
-        "steady: contact share of shear stress ~0.6 (phi 0.54)", dict(lo=0.4, hi=0.8),
-        "7 Steady state: contact stress is the larger part of the shear stress (about 60 % "
-        "at phi 0.54)"),
-    "steady_Zc": Criterion("steady: Z_c ~ 1.5", dict(lo=0.8, hi=2.5),
-                           "7 Steady state: Z_c about 1.5"),
+        "steady: contact share of shear stress, paper 'about 60 %' (phi 0.54) read as 0.6 ± 0.1",
+        {}, "7 Steady state: contact stress is the larger part of the shear stress (about 60 % "
+        "at phi 0.54)", dict(contact_share=Paper(0.6, 0.1))),
+    "steady_Zc": Criterion("steady: Z_c, paper 'about 1.5' read as 1.5 ± 0.3", {},
+                           "7 Steady state: Z_c about 1.5", dict(Zc_steady=Paper(1.5, 0.3))),
     "steady_P": Criterion("steady: P dominated by P^c", dict(contact_share=0.5),
                           "7 Steady state: P dominated by its contact part"),
-    "steady_open_close": Criterion("steady: sigma^l opening = closing", dict(lo=0.7, hi=1.4),
-                                   "7 Steady state: sigma^l_opening equals sigma^l_closing"),
+    "steady_open_close": Criterion(
+        "steady: sigma^l opening / closing, paper 'equals' read as 1.0 ± 0.2", {},
+        "7 Steady state: sigma^l_opening equals sigma^l_closing",
+        dict(open_close_ratio=Paper(1.0, 0.2))),
     "rest_Zc": Criterion("rest: Z_c drops to about zero", dict(of_steady=0.3),
                          "7 Cessation: Z_c drops to about zero"),
     "rest_fabric": Criterion("rest: A_12 and Z_hmin stay", dict(of_steady=0.3, slack=0.005),
                              "7 Cessation: A_12 and Z_hmin stay constant"),
     "reversal_resumes": Criterion(
-        "reversal: sigma^l at strain 1e-4 ~ steady", dict(lo=0.5, hi=2.0),
-        "7 Reversal: sigma^l resumes its steady magnitude for strains <= 1e-4"),
+        "reversal: sigma^l at strain 1e-4 / steady, paper 'resumes its steady magnitude' read "
+        "as 1.0 ± 0.3", {},
+        "7 Reversal: sigma^l resumes its steady magnitude for strains <= 1e-4",
+        {"s_l_ratio_1e-4": Paper(1.0, 0.3)}),
     "reversal_surge": Criterion(
-        "reversal: sigma^l surges to a peak ~1.5 x steady near 1e-3 (maximum from 2e-4 to 0.1, "
-        "at least 20% above everything before 2e-4)",
-        dict(SURGE, latest=3e-2),
-        "7 Reversal: then surges to a peak about 50 % above it near strain 1e-3"),
-    "reversal_Zhmin": Criterion("reversal: Z_hmin minimum near 1e-2", dict(lo=3e-3, hi=0.3),
-                                "7 Reversal: Z_hmin falls to a minimum near 1e-2"),
+        "reversal: sigma^l surge, paper 'about 50 % above [steady] near 1e-3' read as "
+        "peak/steady 1.5 ± 0.25 at a strain within a factor 3 of 1e-3 (the maximum from 2e-4 "
+        "to 0.1, at least 20% above everything before 2e-4)", dict(SURGE),
+        "7 Reversal: then surges to a peak about 50 % above it near strain 1e-3",
+        dict(s_l_peak_ratio=Paper(1.5, 0.25), s_l_peak_strain=Paper(1e-3, 3.0, log=True))),
+    "reversal_Zhmin": Criterion(
+        "reversal: Z_hmin minimum, paper 'near 1e-2' read as a strain within a factor 3 of 1e-2",
+        {}, "7 Reversal: Z_hmin falls to a minimum near 1e-2",
+        dict(Zhmin_min_strain=Paper(1e-2, 3.0, log=True))),
     "reversal_P_l": Criterion("reversal: P^l tensile in that window", dict(below=0.0),
                               "7 Reversal: P^l turns tensile in that window"),
     "reversal_A_sign": Criterion("reversal: A_12 changes sign at strain O(1)",
@@ -95,16 +125,18 @@ CRITERIA = {
                                "7 Repulsion: the microfragile peak is lost"),
     # Fig. 3: large k, full and very short rest
     "full_rest_h_grows": Criterion(
-        "large k, full rest: <h> grows during the rest", dict(growth=1.05),
+        "large k, full rest: <h> grows during the rest, paper '0.06 d to 0.08 d' read as "
+        "end/start 1.33 ± 0.15", {},
         "7 Repulsion: the microfragile peak is lost (the paper's Fig. 3(a): <h> grows from "
-        "about 0.06 d to 0.08 d during the rest)"),
+        "about 0.06 d to 0.08 d during the rest)", dict(h_rest_growth=Paper(4 / 3, 0.15))),
     "full_rest_no_surge": Criterion("large k, full rest: no sigma^l surge",
                                     dict(peak=SURGE["peak"]),
                                     "7 Repulsion: the microfragile peak is lost"),
     "short_rest_surge": Criterion(
-        "large k, rest 0.01: the sigma^l surge comes back (about +100 %)", dict(peak=1.5),
+        "large k, rest 0.01: the sigma^l surge comes back, paper 'about +100 %' read as "
+        "peak/steady 2.0 ± 0.25, above the full rest's", {},
         "7 Repulsion: it comes back (about +100 % in sigma^l) after a very short rest "
-        "(strain 0.01)"),
+        "(strain 0.01)", dict(s_l_peak_ratio=Paper(2.0, 0.25))),
 }
 LIMITS = {name: c.limits for name, c in CRITERIA.items()}
 
@@ -113,16 +145,88 @@ def within(value, limits):
     return limits["lo"] <= value <= limits["hi"]
 
 
+class Estimate(NamedTuple):
+    """Mean and standard error of a measurement over n realisations (in decades, of
+    log10 of the values, when log)."""
+    mean: float
+    se: float
+    n: int
+    log: bool = False
+
+
+def estimate(values, log=False):
+    """Estimate of per-realisation values: mean, SE (ddof 1, / sqrt(n); 0 for one)."""
+    v = np.asarray(values, dtype=float)
+    if log:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            v = np.log10(v)
+    se = float(np.std(v, ddof=1) / np.sqrt(len(v))) if len(v) > 1 else 0.0
+    return Estimate(float(np.mean(v)), se, len(v), log)
+
+
+def estimates(tables, settings=None):
+    """{key: Estimate} of every number measurements() gives, over the realisations
+    (tables); strains (keys ending in _strain) as their geometric mean, in decades."""
+    per = [measurements(t, settings) for t in tables]
+    keys = [k for k in per[0] if all(k in p for p in per)]
+    return {k: estimate([p[k] for p in per], k.endswith("_strain")) for k in keys}
+
+
+def agrees(paper, est):
+    """Whether the paper's value lies within the measured mean ± (2 SE + the precision
+    the paper states it to); for strains, in decades."""
+    if paper.log:
+        value, precision = np.log10(paper.value), np.log10(paper.precision)
+    else:
+        value, precision = paper.value, paper.precision
+    return bool(abs(est.mean - value) <= 2 * est.se + precision)
+
+
+def estimate_text(est):
+    """'mean ± SE' of an Estimate (a strain: its geometric mean ± SE in decades)."""
+    if est.log:
+        return f"{10 ** est.mean:.2g} ± {est.se:.2g} dec"
+    return f"{est.mean:.3g} ± {est.se:.2g}"
+
+
+def paper_text(name):
+    """The paper's values of a criterion as the report states them ('' if none)."""
+    return " ".join(_prefix(k) + (f"{p.value:g} (x/ {p.precision:g})" if p.log
+                                  else f"{p.value:.3g} ± {p.precision:g}")
+                    for k, p in CRITERIA[name].paper.items())
+
+
+def _prefix(key):
+    return "at strain " if key.endswith("_strain") else ""
+
+
+def with_se(value, est, fmt=".2f"):
+    """A value decided on the ensemble mean, with the realisations' SE of it."""
+    if est is None:
+        return f"{value:{fmt}}"
+    return f"{value:{fmt}} ± {est.se:.2g}" + (" dec" if est.log else "")
+
+
+def paper_check(name, est, also=True, note=""):
+    """(name, measured, shown) of a criterion the paper states values for: shown when
+    each agrees() and the qualitative part `also` holds."""
+    keys = CRITERIA[name].paper
+    measured = " ".join(_prefix(k) + estimate_text(est[k]) for k in keys) + note
+    return name, measured, also and all(agrees(p, est[k]) for k, p in keys.items())
+
+
 def shapes(checks):
-    """[(shape, measured, shown)] of [(criterion name, measured, shown)]."""
-    return [(CRITERIA[name].shape, measured, shown) for name, measured, shown in checks]
+    """[(shape, measured, paper, shown)] of [(criterion name, measured, shown)]."""
+    return [(CRITERIA[name].shape, measured, paper_text(name), shown)
+            for name, measured, shown in checks]
 
 
 def shape_table(rows):
-    """The report's table of [(shape, measured, shown)]."""
-    return (["| shape (physics-notes section 7) | measured | shown? |", "| --- | --- | --- |"]
-            + [f"| {shape} | {measured} | {'yes' if shown else 'no'} |"
-               for shape, measured, shown in rows])
+    """The report's table of [(shape, measured, paper, shown)]."""
+    return (["| shape (physics-notes section 7) | measured (mean ± SE) | paper | shown? |",
+             "| --- | --- | --- | --- |"]
+            + [f"| {shape} | {measured} | {paper or '-'} | {'yes' if shown else 'no'} |"
+               for shape, measured, paper, shown in rows])
 
 
 def ratio(a, b):
@@ -171,7 +275,30 @@ def measurements(mean, settings):
     m["s_end_share"] = float(rev["s"][-1] / s_bar)
     m["Zc_end"] = float(rev["Zc"][-1])
     m["s_c_end_share"] = float(rev["s_c"][-1] / s_bar)
+    m.update(ratios(m, strain, rev))
+    if "spin" in mean:
+        m["spin_steady"] = analysis.steady_mean(mean, "spin")
     return m
+
+
+def ratios(m, strain, rev):
+    """The measurements the criteria compare, as shares of their steady values."""
+    s_l = m["s_l_steady"]
+    plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
+    return {"s_l_ratio_1e-5": analysis.value_at(strain, rev["s_l"], 1e-5) / s_l,
+            "s_l_ratio_1e-4": m["s_l_at_1e-4"] / s_l,
+            "s_l_peak_ratio": m["s_l_peak"] / s_l,
+            "s_l_plateau_ratio": (float(np.mean(rev["s_l"][plateau])) / s_l
+                                  if plateau.any() else float("nan")),
+            "Pl_min_share": m["P_l_min"] / m["P_bar"], "s_min_share": m["s_min"] / m["s_bar"],
+            "h_rest_growth": m["h_end_rest"] / m["h_steady"]}
+
+
+SHOWN_RULE = ("Where the paper states a value (column paper, as read in the shape's wording), "
+              "the number is the realisations' mean and the shape is shown when the paper's "
+              "value lies within it ± (2 SE + the paper's precision); strains are geometric "
+              "means ± SE in decades (dec), and x/ 3 means within a factor 3. Elsewhere the "
+              "shape is decided on the ensemble mean, whose value is given.")
 
 
 def wall_text(walls):
@@ -181,72 +308,112 @@ def wall_text(walls):
     return f"Wall time of the runs started by this invocation: {walls:.0f} s."
 
 
-def figure1_shapes(means, settings):
-    """[(shape, measured, shown)] of the Fig. 1 criteria; means: {rate: ensemble mean}."""
+def figure1_shapes(means, settings, realisations=None):
+    """[(shape, measured, paper, shown)] of the Fig. 1 criteria at the fastest rate;
+    means: {rate: ensemble mean}; realisations: {rate: [tables]} (default: each mean
+    alone, so without a standard error)."""
     rates = sorted(means)
+    realisations = realisations or {r: [means[r]] for r in rates}
     m = measurements(means[rates[-1]], settings)
-    peak_ratio = m["s_l_peak"] / m["s_l_steady"]
-    surge = LIMITS["reversal_surge"]
-    checks = [
-        ("steady_contact", f"{m['contact_share']:.2f}",
-         within(m["contact_share"], LIMITS["steady_contact"])),
-        ("steady_Zc", f"{m['Zc_steady']:.2f}", within(m["Zc_steady"], LIMITS["steady_Zc"])),
-        ("steady_P", f"P^c/P = {m['Pc_share']:.2f}",
-         m["Pc_share"] > LIMITS["steady_P"]["contact_share"]),
-        ("steady_open_close", f"ratio {m['open_close_ratio']:.2f}",
-         within(m["open_close_ratio"], LIMITS["steady_open_close"])),
-        ("rest_Zc", f"{m['Zc_steady']:.2f} -> {m['Zc_end_rest']:.2f}",
-         m["Zc_end_rest"] < LIMITS["rest_Zc"]["of_steady"] * m["Zc_steady"]),
-        ("rest_fabric", f"A_12 {m['A_xy_steady']:.3f} -> {m['A_xy_end_rest']:.3f}, "
-         f"Z_hmin {m['Zhmin_steady']:.2f} -> {m['Zhmin_end_rest']:.2f}",
-         abs(m["A_xy_end_rest"] - m["A_xy_steady"])
-         < LIMITS["rest_fabric"]["of_steady"] * abs(m["A_xy_steady"]) + LIMITS["rest_fabric"]["slack"]),
-        ("reversal_resumes", f"{m['s_l_at_1e-4'] / m['s_l_steady']:.2f} x steady",
-         within(m["s_l_at_1e-4"] / m["s_l_steady"], LIMITS["reversal_resumes"])),
-        ("reversal_surge", f"{peak_ratio:.2f} x steady at strain {m['s_l_peak_strain']:.2g}"
-         + ("" if m["s_l_surge"] else
-            f" (against {m['s_l_before_max'] / m['s_l_steady']:.2f} x steady before 2e-4: "
-            f"{'a decay' if m['s_l_peak'] < m['s_l_before_max'] else 'a plateau'}, no surge)"),
-         peak_ratio > surge["peak"] and surge["window"][0] < m["s_l_peak_strain"] <= surge["latest"]
-         and m["s_l_surge"]),
-        ("reversal_Zhmin", f"{m['Zhmin_min']:.2f} at strain {m['Zhmin_min_strain']:.2g}",
-         within(m["Zhmin_min_strain"], LIMITS["reversal_Zhmin"])),
-        ("reversal_P_l", f"min P^l/P = {m['P_l_min'] / m['P_bar']:.2f} at {m['P_l_min_strain']:.2g}",
-         m["P_l_min"] < LIMITS["reversal_P_l"]["below"]),
-        ("reversal_A_sign", f"at {m['A_xy_sign_change_strain']:.2g}",
-         within(m["A_xy_sign_change_strain"], LIMITS["reversal_A_sign"])),
-        ("reversal_recovers", f"Z_c {m['Zc_end']:.2f}, sigma^c/sigma_bar {m['s_c_end_share']:.2f} "
-         "at the end", m["Zc_end"] > LIMITS["reversal_recovers"]["of_steady"] * m["Zc_steady"]),
-        ("reversal_minimum", f"min sigma/sigma_bar = {m['s_min'] / m['s_bar']:.2f} at "
-         f"{m['s_min_strain']:.2g}", m["s_min"] < LIMITS["reversal_minimum"]["of_steady"] * m["s_bar"]),
-    ]
+    est = estimates(realisations[rates[-1]], settings)
+    checks = [paper_check("steady_contact", est), paper_check("steady_Zc", est),
+              ("steady_P", f"P^c/P = {with_se(m['Pc_share'], est['Pc_share'])}",
+               m["Pc_share"] > LIMITS["steady_P"]["contact_share"]),
+              paper_check("steady_open_close", est)]
+    checks += rest_checks(m, est)
+    checks += [paper_check("reversal_resumes", est), surge_check(m, est),
+               paper_check("reversal_Zhmin", est, note=f" (Z_hmin {with_se(m['Zhmin_min'], est['Zhmin_min'])})")]
+    checks += reversal_checks(m, est)
     if len(rates) > 1:
-        collapse = LIMITS["rate_collapse"]
-        a, b = (means[r] for r in rates)
-        ra, rb = (analysis.reversed_phase(x) for x in (a, b))
-        sa = ra["s"] / analysis.steady_mean(a, "s")
-        sb = rb["s"] / analysis.steady_mean(b, "s")
-        # the two rates have different output points: compare on a's points
-        late = ra["strain"] >= collapse["from_strain"]
-        sb_on_a = np.interp(ra["strain"], rb["strain"], sb)
-        spread = float(np.max(np.abs(sa[late] - sb_on_a[late]))) if late.any() else float("nan")
-        checks.append(("rate_collapse", f"max difference {spread:.2f} for strain >= "
-                       f"{collapse['from_strain']:g} between St {stokes_number(rates[0]):g} and "
-                       f"{stokes_number(rates[1]):g}", spread < collapse["difference"]))
+        checks.append(collapse_check(means, realisations, rates[:2]))
     return shapes(checks)
 
 
-def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
-    """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost."""
+def rest_checks(m, est):
+    """The qualitative cessation criteria, on the ensemble mean."""
+    fabric = LIMITS["rest_fabric"]
+    return [
+        ("rest_Zc", f"{with_se(m['Zc_steady'], est['Zc_steady'])} -> "
+         f"{with_se(m['Zc_end_rest'], est['Zc_end_rest'])}",
+         m["Zc_end_rest"] < LIMITS["rest_Zc"]["of_steady"] * m["Zc_steady"]),
+        ("rest_fabric", f"A_12 {with_se(m['A_xy_steady'], est['A_xy_steady'], '.3f')} -> "
+         f"{with_se(m['A_xy_end_rest'], est['A_xy_end_rest'], '.3f')}, Z_hmin "
+         f"{with_se(m['Zhmin_steady'], est['Zhmin_steady'])} -> "
+         f"{with_se(m['Zhmin_end_rest'], est['Zhmin_end_rest'])}",
+         abs(m["A_xy_end_rest"] - m["A_xy_steady"])
+         < fabric["of_steady"] * abs(m["A_xy_steady"]) + fabric["slack"])]
+
+
+def surge_check(m, est):
+    """The sigma^l surge: the paper's height and strain, and (qualitative, on the
+    ensemble mean) a maximum rather than the tail of a decay or a plateau."""
+    note = "" if m["s_l_surge"] else (
+        f" (ensemble mean: against {m['s_l_before_max'] / m['s_l_steady']:.2f} x steady "
+        f"before 2e-4: {'a decay' if m['s_l_peak'] < m['s_l_before_max'] else 'a plateau'}, "
+        "no surge)")
+    return paper_check("reversal_surge", est, also=m["s_l_surge"], note=note)
+
+
+def reversal_checks(m, est):
+    """The qualitative criteria after reversal, on the ensemble mean."""
+    return [
+        ("reversal_P_l", f"min P^l/P = {with_se(m['Pl_min_share'], est['Pl_min_share'])} at "
+         f"{m['P_l_min_strain']:.2g}", m["P_l_min"] < LIMITS["reversal_P_l"]["below"]),
+        ("reversal_A_sign", f"at {with_se(m['A_xy_sign_change_strain'], est['A_xy_sign_change_strain'], '.2g')}",
+         within(m["A_xy_sign_change_strain"], LIMITS["reversal_A_sign"])),
+        ("reversal_recovers", f"Z_c {with_se(m['Zc_end'], est['Zc_end'])}, sigma^c/sigma_bar "
+         f"{with_se(m['s_c_end_share'], est['s_c_end_share'])} at the end",
+         m["Zc_end"] > LIMITS["reversal_recovers"]["of_steady"] * m["Zc_steady"]),
+        ("reversal_minimum", f"min sigma/sigma_bar = {with_se(m['s_min_share'], est['s_min_share'])} "
+         f"at {m['s_min_strain']:.2g}", m["s_min"] < LIMITS["reversal_minimum"]["of_steady"] * m["s_bar"])]
+
+
+def collapse_check(means, realisations, rates):
+    """Rate independence of sigma/sigma_bar (on the means), with the combined SE of
+    the two rates' realisations where they differ most."""
+    collapse = LIMITS["rate_collapse"]
+    a, b = (means[r] for r in rates)
+    ra, rb = (analysis.reversed_phase(x) for x in (a, b))
+    sa = ra["s"] / analysis.steady_mean(a, "s")
+    sb = rb["s"] / analysis.steady_mean(b, "s")
+    # the two rates have different output points: compare on a's points
+    late = ra["strain"] >= collapse["from_strain"]
+    if not late.any():
+        spread, se = float("nan"), float("nan")
+    else:
+        diff = np.abs(sa[late] - np.interp(ra["strain"], rb["strain"], sb)[late])
+        k = int(np.argmax(diff))
+        spread = float(diff[k])
+        at = ra["strain"][late][k:k + 1]
+        se = float(np.hypot(*(curve_se(realisations[r], at) for r in rates)))
+    return ("rate_collapse", f"max difference {spread:.2f} ± {se:.2g} for strain >= "
+            f"{collapse['from_strain']:g} between St {stokes_number(rates[0]):g} and "
+            f"{stokes_number(rates[1]):g}", spread < collapse["difference"])
+
+
+def curve_se(tables, strain):
+    """The realisations' standard error of sigma / steady sigma after reversal at strain."""
+    if len(tables) < 2:
+        return 0.0
+    _, data = compare.ensemble(dict(enumerate(tables)), np.asarray(strain, dtype=float))
+    return float(data["s"][1][0])
+
+
+def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None,
+                   realisations=None):
+    """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost;
+    realisations: {rate: [tables]} whose spread gives the standard errors."""
     rates = sorted(means)
+    n = len(realisations[rates[-1]]) if realisations else 1
     lines = [f"# Shear reversal, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = "
              + ", ".join(f"{stokes_number(r):g}" for r in rates)
              + f", dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot, {settings['realisations']} realisations per rate; "
              f"parameters: potentials/ness_sun.lubcontact `base`. " + wall_text(walls), "",
-             f"Numbers below are for St = {stokes_number(rates[-1]):g} (ensemble mean).", "",
-             *shape_table(figure1_shapes(means, settings))]
+             f"Numbers below are for St = {stokes_number(rates[-1]):g}, ± the standard error "
+             f"over its {n} realisations. {SHOWN_RULE}", "",
+             *shape_table(figure1_shapes(means, settings, realisations))]
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
     if snapshots:
         lines += [f"Snapshots (LAMMPS `dump image` of realisation 1 at St {stokes_number(rates[-1]):g}: "
@@ -300,12 +467,22 @@ def _monotonic(values, increasing):
     return bool(np.all(d > 0) if increasing else np.all(d < 0))
 
 
-def sweep_shapes(figure, ms):
-    """[(shape, measured, shown)] of the criteria of a sweep; ms: {label: measurements}.
+def sweep_shapes(figure, ms, est=None):
+    """[(shape, measured, paper, shown)] of the criteria of a sweep; ms: {label:
+    measurements} of the ensemble means, est: {label: estimates()} of the realisations
+    (where missing, the ensemble mean's value without a standard error).
 
     Shapes whose cases are not in ms are left out."""
     def have(*labels):
         return all(label in ms for label in labels)
+
+    def case_est(label):
+        """A case's estimates, completed by its ensemble mean's derived ratios."""
+        m = ms[label]
+        own = {"s_l_peak_ratio": m["s_l_peak"] / m["s_l_steady"]}
+        if "h_steady" in m:
+            own["h_rest_growth"] = m["h_end_rest"] / m["h_steady"]
+        return dict({k: estimate([v]) for k, v in own.items()}, **(est or {}).get(label, {}))
 
     checks = []
     peak_ratio = {k: m["s_l_peak"] / m["s_l_steady"] for k, m in ms.items()}
@@ -356,23 +533,26 @@ def sweep_shapes(figure, ms):
                                                     peak_ratio[labels[0]])))
     if figure == "3" and have("full rest", "rest 0.01"):
         full = ms["full rest"]
-        checks.append(("full_rest_h_grows", f"{full['h_steady']:.4f} -> {full['h_end_rest']:.4f}",
-                       full["h_end_rest"] > LIMITS["full_rest_h_grows"]["growth"] * full["h_steady"]))
+        checks.append(paper_check("full_rest_h_grows", case_est("full rest"),
+                                  note=f" ({full['h_steady']:.4f} -> {full['h_end_rest']:.4f})"))
         checks.append(("full_rest_no_surge",
                        f"peak/steady {peak_ratio['full rest']:.2f}{note['full rest']}",
                        peak_ratio["full rest"] < LIMITS["full_rest_no_surge"]["peak"]
                        or not surge["full rest"]))
-        checks.append(("short_rest_surge",
-                       f"peak/steady {peak_ratio['rest 0.01']:.2f}{note['rest 0.01']}",
-                       surge["rest 0.01"] and peak_ratio["rest 0.01"] > LIMITS["short_rest_surge"]["peak"]
-                       and peak_ratio["rest 0.01"] > peak_ratio["full rest"]))
+        checks.append(paper_check("short_rest_surge", case_est("rest 0.01"),
+                                  also=surge["rest 0.01"] and peak_ratio["rest 0.01"] > peak_ratio["full rest"],
+                                  note=note["rest 0.01"]))
     return shapes(checks)
 
 
-def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, walls):
-    """DIR/report_fig<F>.md: a table of every case and the sweep's section-7 shapes."""
+def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, walls,
+                 realisations=None):
+    """DIR/report_fig<F>.md: a table of every case and the sweep's section-7 shapes;
+    realisations: {key: [tables]} whose spread gives the standard errors."""
     spec = SWEEPS[figure]
     ms = {c["label"]: measurements(means[c["key"]], c["settings"]) for c in cases}
+    est = {c["label"]: estimates(realisations[c["key"]], c["settings"])
+           for c in cases if realisations and realisations.get(c["key"])}
     lines = [f"# Fig. {figure}: {spec['title']}, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = {stokes_number(cases[0]['rate']):g}, "
              f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
@@ -385,9 +565,9 @@ def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, wa
         changes = "".join(f", {k} {v:g}" for k, v in sorted(c.get("changes", {}).items()))
         lines.append(f"| {c['label']} | `{c['set']}`{changes} | "
                      + " | ".join(f(m) for _, f in SWEEP_COLUMNS) + " |")
-    rows = sweep_shapes(figure, ms)
+    rows = sweep_shapes(figure, ms, est)
     if rows:
-        lines += [""] + shape_table(rows)
+        lines += ["", SHOWN_RULE, ""] + shape_table(rows)
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
     path = os.path.join(outdir, f"report_fig{figure}.md")
     with open(path, "w") as f:

@@ -402,6 +402,25 @@ def test_sweep_shapes_fig3():
     assert reversal.sweep_shapes("3", {}) == []
 
 
+def test_sweep_shapes_fig3_tolerance_from_the_realisations():
+    # the paper's 'about +100 %' is 2.0 ± 0.25: a peak of 2.6 x steady is shown only when
+    # its standard error brings 2.0 within 2 SE + 0.25
+    ms = shape_measurements(**{"full rest": (1e-3, 1.0, 1, 1, 1, 0.06, 0.08),
+                               "rest 0.01": (1e-3, 2.6, 1, 1, 1, 0.06, 0.06)})
+    Estimate = reversal.report.Estimate
+
+    def est(se):
+        return {"rest 0.01": {"s_l_peak_ratio": Estimate(2.6, se, 4)},
+                "full rest": {"s_l_peak_ratio": Estimate(1.0, 0.05, 4)}}
+
+    assert shown(reversal.sweep_shapes("3", ms)) == [True, True, False]
+    assert shown(reversal.sweep_shapes("3", ms, est(0.1))) == [True, True, False]
+    rows = reversal.sweep_shapes("3", ms, est(0.2))
+    assert shown(rows) == [True, True, True]
+    assert rows[2][1] == "2.6 ± 0.2" and rows[2][2] == "2 ± 0.25"
+    assert rows[1][1] == "peak/steady 1.00 ± 0.05"
+
+
 def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
     table = synthetic_table()
     monkeypatch.setattr(reversal.report, "measurements", lambda mean, settings: dict(
@@ -412,8 +431,10 @@ def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
              dict(key="rep_1e-5_rest_strain0.01", set="rep_1e-5", label="rest 0.01", rate=0.02,
                   settings={}, changes={"rest_strain": 0.01})]
     path = reversal.sweep_report("3", cases, {c["key"]: table for c in cases},
-                                 reversal.SCALES["quick"], "quick", str(tmp_path), ["x/fig3.png"], 12.0)
+                                 reversal.SCALES["quick"], "quick", str(tmp_path), ["x/fig3.png"], 12.0,
+                                 realisations={c["key"]: [table, table] for c in cases})
     text = open(path).read()
+    assert "| 1.5 ± 0 | 2 ± 0.25 | no |" in text        # short rest: the realisations' peak
     assert os.path.basename(path) == "report_fig3.md"
     assert "| full rest | `rep_1e-5` | 2 | 0.60 | 0.25 | 1.10 | 1.50 (0.001) |" in text
     assert text.count("| rest 0.01 | `rep_1e-5`, rest_strain 0.01 |") == 1

@@ -322,7 +322,8 @@ def figure1_shapes(means, settings, realisations=None):
               paper_check("steady_open_close", est)]
     checks += rest_checks(m, est)
     checks += [paper_check("reversal_resumes", est), surge_check(m, est),
-               paper_check("reversal_Zhmin", est, note=f" (Z_hmin {with_se(m['Zhmin_min'], est['Zhmin_min'])})")]
+               paper_check("reversal_Zhmin", est,
+                           note=f" (Z_hmin {with_se(m['Zhmin_min'], est['Zhmin_min'])})")]
     checks += reversal_checks(m, est)
     if len(rates) > 1:
         checks.append(collapse_check(means, realisations, rates[:2]))
@@ -359,13 +360,15 @@ def reversal_checks(m, est):
     return [
         ("reversal_P_l", f"min P^l/P = {with_se(m['Pl_min_share'], est['Pl_min_share'])} at "
          f"{m['P_l_min_strain']:.2g}", m["P_l_min"] < LIMITS["reversal_P_l"]["below"]),
-        ("reversal_A_sign", f"at {with_se(m['A_xy_sign_change_strain'], est['A_xy_sign_change_strain'], '.2g')}",
+        ("reversal_A_sign",
+         f"at {with_se(m['A_xy_sign_change_strain'], est['A_xy_sign_change_strain'], '.2g')}",
          within(m["A_xy_sign_change_strain"], LIMITS["reversal_A_sign"])),
         ("reversal_recovers", f"Z_c {with_se(m['Zc_end'], est['Zc_end'])}, sigma^c/sigma_bar "
          f"{with_se(m['s_c_end_share'], est['s_c_end_share'])} at the end",
          m["Zc_end"] > LIMITS["reversal_recovers"]["of_steady"] * m["Zc_steady"]),
         ("reversal_minimum", f"min sigma/sigma_bar = {with_se(m['s_min_share'], est['s_min_share'])} "
-         f"at {m['s_min_strain']:.2g}", m["s_min"] < LIMITS["reversal_minimum"]["of_steady"] * m["s_bar"])]
+         f"at {m['s_min_strain']:.2g}",
+         m["s_min"] < LIMITS["reversal_minimum"]["of_steady"] * m["s_bar"])]
 
 
 def collapse_check(means, realisations, rates):
@@ -467,82 +470,114 @@ def _monotonic(values, increasing):
     return bool(np.all(d > 0) if increasing else np.all(d < 0))
 
 
-def sweep_shapes(figure, ms, est=None):
-    """[(shape, measured, paper, shown)] of the criteria of a sweep; ms: {label:
-    measurements} of the ensemble means, est: {label: estimates()} of the realisations
-    (where missing, the ensemble mean's value without a standard error).
+class Sweep:
+    """A sweep's cases for its criteria: ms {label: measurements} of the ensemble means,
+    est {label: estimates()} of the realisations (where missing, the ensemble mean's
+    value without a standard error)."""
 
-    Shapes whose cases are not in ms are left out."""
-    def have(*labels):
-        return all(label in ms for label in labels)
+    def __init__(self, ms, est=None):
+        self.ms = ms
+        self.peak_ratio = {k: m["s_l_peak"] / m["s_l_steady"] for k, m in ms.items()}
+        self.peak_strain = {k: m["s_l_peak_strain"] for k, m in ms.items()}
+        # a peak that is only the tail of a decay from before strain 2e-4 is no surge
+        self.surge = {k: m.get("s_l_surge", True) for k, m in ms.items()}
+        self.note = {k: "" if self.surge[k] else " (no surge)" for k in ms}
+        self.est = {k: self._estimates(k, (est or {}).get(k, {})) for k in ms}
 
-    def case_est(label):
-        """A case's estimates, completed by its ensemble mean's derived ratios."""
-        m = ms[label]
-        own = {"s_l_peak_ratio": m["s_l_peak"] / m["s_l_steady"]}
+    def _estimates(self, label, est):
+        m = self.ms[label]
+        own = {"s_l_peak_ratio": self.peak_ratio[label]}
         if "h_steady" in m:
             own["h_rest_growth"] = m["h_end_rest"] / m["h_steady"]
-        return dict({k: estimate([v]) for k, v in own.items()}, **(est or {}).get(label, {}))
+        return dict({k: estimate([v]) for k, v in own.items()}, **est)
 
-    checks = []
-    peak_ratio = {k: m["s_l_peak"] / m["s_l_steady"] for k, m in ms.items()}
-    # a peak that is only the tail of a decay from before strain 2e-4 is no surge
-    surge = {k: m.get("s_l_surge", True) for k, m in ms.items()}
-    note = {k: "" if surge[k] else " (no surge)" for k in ms}
-    peak_strain = {k: m["s_l_peak_strain"] for k, m in ms.items()}
-    if figure == "2a" and have("1e-2", "3e-3", "1e-3"):
-        ps = [peak_strain[k] for k in ("1e-2", "3e-3", "1e-3")]
-        real = all(surge[k] for k in ("1e-2", "3e-3", "1e-3"))
-        checks.append(("hmin_peak_strain",
-                       " > ".join(f"{peak_strain[k]:.2g}{note[k]}" for k in ("1e-2", "3e-3", "1e-3")),
-                       real and ps[0] >= ps[1] >= ps[2] and ps[0] > ps[2]))
-        checks.append(("hmin_peak_grows",
-                       f"{peak_ratio['1e-2']:.2f}{note['1e-2']} -> {peak_ratio['1e-3']:.2f}"
-                       f"{note['1e-3']} x steady",
-                       real and peak_ratio["1e-3"] > peak_ratio["1e-2"]))
-        if have("3e-4", "1e-4"):
-            fine = abs(np.log10(peak_strain["3e-4"] / peak_strain["1e-4"]))
-            coarse = abs(np.log10(peak_strain["3e-3"] / peak_strain["1e-3"]))
-            checks.append(("hmin_saturates",
-                           f"decades moved 3e-4 -> 1e-4: {fine:.2f}, 3e-3 -> 1e-3: {coarse:.2f}",
-                           all(surge.values()) and fine < coarse))
-    if figure == "2b" and len(ms) > 1:
-        labels = sorted(ms, key=float)
-        small = [ms[k]["s_l_at_1e-3"] for k in labels]
-        big = [ms[k]["s_bar"] for k in labels]
-        spread = max(small) / min(small) if min(small) > 0 else float("inf")
-        checks.append(("mu_small_strain", f"max/min {spread:.2f} over mu_p " + ", ".join(labels),
-                       spread < LIMITS["mu_small_strain"]["spread"]))
-        checks.append(("mu_large_strain", " < ".join(f"{v:.3g}" for v in big),
-                       _monotonic(big, True)
-                       and big[-1] > LIMITS["mu_large_strain"]["growth"] * big[0]))
-    if figure == "2c" and len(ms) > 1:
-        labels = sorted(ms, key=float)
-        sbar = [ms[k]["s_bar"] for k in labels]
-        checks.append(("rep_steady_falls",
-                       " > ".join(f"{v:.3g}" for v in sbar) + " (k " + ", ".join(labels) + ")",
-                       _monotonic(sbar, False)))
-        ratios = [ms[k]["rep_ratio"] for k in labels if float(k) > 0]
-        if len(ratios) > 1:
-            checks.append(("rep_ratio_span", " ... ".join(f"{v:.3g}" for v in (ratios[0], ratios[-1])),
-                           ratios[-1] / max(ratios[0], 1e-300) >= LIMITS["rep_ratio_span"]["span"]))
-        checks.append(("rep_peak_lost",
-                       f"peak/steady {peak_ratio[labels[0]]:.2f} (k {labels[0]}) -> "
-                       f"{peak_ratio[labels[-1]]:.2f} (k {labels[-1]})",
-                       peak_ratio[labels[-1]] < min(LIMITS["rep_peak_lost"]["peak"],
-                                                    peak_ratio[labels[0]])))
-    if figure == "3" and have("full rest", "rest 0.01"):
-        full = ms["full rest"]
-        checks.append(paper_check("full_rest_h_grows", case_est("full rest"),
-                                  note=f" ({full['h_steady']:.4f} -> {full['h_end_rest']:.4f})"))
-        checks.append(("full_rest_no_surge",
-                       f"peak/steady {peak_ratio['full rest']:.2f}{note['full rest']}",
-                       peak_ratio["full rest"] < LIMITS["full_rest_no_surge"]["peak"]
-                       or not surge["full rest"]))
-        checks.append(paper_check("short_rest_surge", case_est("rest 0.01"),
-                                  also=surge["rest 0.01"] and peak_ratio["rest 0.01"] > peak_ratio["full rest"],
-                                  note=note["rest 0.01"]))
-    return shapes(checks)
+    def have(self, *labels):
+        return all(label in self.ms for label in labels)
+
+    def text(self, label, key, fmt=".2f"):
+        """The ensemble mean's value of key ± the realisations' SE, with the no-surge note
+        for peaks."""
+        value = self.peak_ratio[label] if key == "s_l_peak_ratio" else self.ms[label][key]
+        note = self.note[label] if key.startswith("s_l_peak") else ""
+        return with_se(value, self.est[label].get(key), fmt) + note
+
+
+def sweep_shapes(figure, ms, est=None):
+    """[(shape, measured, paper, shown)] of the criteria of a sweep; ms: {label:
+    measurements} of the ensemble means, est: {label: estimates()} (see Sweep).
+
+    Shapes whose cases are not in ms are left out."""
+    sweep = Sweep(ms, est)
+    checks = {"2a": _hmin_checks, "2b": _mu_checks, "2c": _repulsion_checks,
+              "3": _rest_checks}.get(figure, lambda sw: [])
+    return shapes(checks(sweep))
+
+
+def _hmin_checks(sw):
+    order = ("1e-2", "3e-3", "1e-3")
+    if not sw.have(*order):
+        return []
+    ps = [sw.peak_strain[k] for k in order]
+    real = all(sw.surge[k] for k in order)
+    checks = [("hmin_peak_strain", " > ".join(sw.text(k, "s_l_peak_strain", ".2g") for k in order),
+               real and ps[0] >= ps[1] >= ps[2] and ps[0] > ps[2]),
+              ("hmin_peak_grows", f"{sw.text('1e-2', 's_l_peak_ratio')} -> "
+               f"{sw.text('1e-3', 's_l_peak_ratio')} x steady",
+               real and sw.peak_ratio["1e-3"] > sw.peak_ratio["1e-2"])]
+    if sw.have("3e-4", "1e-4"):
+        fine = abs(np.log10(sw.peak_strain["3e-4"] / sw.peak_strain["1e-4"]))
+        coarse = abs(np.log10(sw.peak_strain["3e-3"] / sw.peak_strain["1e-3"]))
+        checks.append(("hmin_saturates",
+                       f"decades moved 3e-4 -> 1e-4: {fine:.2f}, 3e-3 -> 1e-3: {coarse:.2f}",
+                       all(sw.surge.values()) and fine < coarse))
+    return checks
+
+
+def _mu_checks(sw):
+    if len(sw.ms) < 2:
+        return []
+    labels = sorted(sw.ms, key=float)
+    small = [sw.ms[k]["s_l_at_1e-3"] for k in labels]
+    big = [sw.ms[k]["s_bar"] for k in labels]
+    spread = max(small) / min(small) if min(small) > 0 else float("inf")
+    return [("mu_small_strain", f"max/min {spread:.2f} over mu_p " + ", ".join(labels),
+             spread < LIMITS["mu_small_strain"]["spread"]),
+            ("mu_large_strain", " < ".join(sw.text(k, "s_bar", ".3g") for k in labels),
+             _monotonic(big, True) and big[-1] > LIMITS["mu_large_strain"]["growth"] * big[0])]
+
+
+def _repulsion_checks(sw):
+    if len(sw.ms) < 2:
+        return []
+    labels = sorted(sw.ms, key=float)
+    sbar = [sw.ms[k]["s_bar"] for k in labels]
+    checks = [("rep_steady_falls", " > ".join(sw.text(k, "s_bar", ".3g") for k in labels)
+               + " (k " + ", ".join(labels) + ")", _monotonic(sbar, False))]
+    repulsive = [k for k in labels if float(k) > 0]
+    ratios = [sw.ms[k]["rep_ratio"] for k in repulsive]
+    if len(ratios) > 1:
+        checks.append(("rep_ratio_span", " ... ".join(sw.text(k, "rep_ratio", ".3g")
+                                                       for k in (repulsive[0], repulsive[-1])),
+                       ratios[-1] / max(ratios[0], 1e-300) >= LIMITS["rep_ratio_span"]["span"]))
+    first, last = labels[0], labels[-1]
+    checks.append(("rep_peak_lost", f"peak/steady {sw.text(first, 's_l_peak_ratio')} (k {first}) "
+                   f"-> {sw.text(last, 's_l_peak_ratio')} (k {last})",
+                   sw.peak_ratio[last] < min(LIMITS["rep_peak_lost"]["peak"], sw.peak_ratio[first])))
+    return checks
+
+
+def _rest_checks(sw):
+    if not sw.have("full rest", "rest 0.01"):
+        return []
+    full, ratio_ = sw.ms["full rest"], sw.peak_ratio
+    return [paper_check("full_rest_h_grows", sw.est["full rest"],
+                        note=f" ({full['h_steady']:.4f} -> {full['h_end_rest']:.4f})"),
+            ("full_rest_no_surge", f"peak/steady {sw.text('full rest', 's_l_peak_ratio')}",
+             ratio_["full rest"] < LIMITS["full_rest_no_surge"]["peak"]
+             or not sw.surge["full rest"]),
+            paper_check("short_rest_surge", sw.est["rest 0.01"],
+                        also=sw.surge["rest 0.01"] and ratio_["rest 0.01"] > ratio_["full rest"],
+                        note=sw.note["rest 0.01"])]
 
 
 def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, walls,

@@ -5,9 +5,11 @@ average them, draw the paper's figures and report the shapes they show.
 
 Modules: protocol (scales, sweeps, steps of the deck), runner (lmp_lubcontact
 runs, J at a time, and their means), figures (the panels as tables, drawn),
-report (the measured shapes against the physics criteria), cost (core-hour
-estimate), accuracy (what bench/run accuracy measured) and cli (the command
-line).  The names below are the package's interface.
+report (the measured shapes, mean ± SE over realisations, against the physics
+criteria), cost (core-hour estimate), accuracy (what bench/run accuracy
+measured), cli (the command line) and convergence (ensembles at several St
+against the Stokes limit, python3 -m lubcontact.reversal.convergence).  The
+names below are the package's interface.
 """
 
 from .accuracy import benchmark_accuracy, benchmark_accuracy_text
@@ -16,12 +18,14 @@ from .cost import core_hours, cost_text, loop_time, measure_cost
 from .figures import FIG1_PANELS, case_pdfs, draw, fig3_panels, line_data, sweep_panels
 from .protocol import (DECK_SWITCHES, RAMP_OFF, SCALES, SWEEP_ALIASES, SWEEPS, protocol_steps,
                        reversed_rate, sweep_cases)
-from .report import figure1_report, measurements, ratio, sweep_report, sweep_shapes, wall_text
+from .report import (Paper, agrees, estimates, figure1_report, figure1_shapes, measurements, ratio,
+                     sweep_report, sweep_shapes, wall_text)
 from .runner import average_cases, finished, launcher, run_cases, run_deck, run_one, write_csv
 
-__all__ = ["DECK_SWITCHES", "FIG1_PANELS", "RAMP_OFF", "SCALES", "SWEEPS", "SWEEP_ALIASES",
-           "apply_overrides", "average_cases", "benchmark_accuracy", "benchmark_accuracy_text",
-           "case_pdfs", "core_hours", "cost_text", "draw", "fig3_panels", "figure1_report",
+__all__ = ["DECK_SWITCHES", "FIG1_PANELS", "Paper", "RAMP_OFF", "SCALES", "SWEEPS",
+           "SWEEP_ALIASES", "agrees", "apply_overrides", "average_cases", "benchmark_accuracy",
+           "benchmark_accuracy_text", "case_pdfs", "core_hours", "cost_text", "draw", "estimates",
+           "fig3_panels", "figure1_report", "figure1_shapes",
            "finished", "launcher", "line_data", "loop_time", "main", "measure_cost",
            "measurements", "protocol_steps", "ratio", "reversed_rate", "run_cases", "run_deck",
            "run_figure1", "run_one", "run_sweep", "sweep_cases", "sweep_panels", "sweep_report",

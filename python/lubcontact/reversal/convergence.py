@@ -58,7 +58,8 @@ def stokes_of(label):
 
 def rate_of(directory, label=None):
     """gdot of a folder gdot_<rate>, else of the St the label names, else None."""
-    found = re.fullmatch(r"gdot_(" + NUMBER.pattern + ")", os.path.basename(os.path.normpath(directory)))
+    name = os.path.basename(os.path.normpath(directory))
+    found = re.fullmatch(r"gdot_(" + NUMBER.pattern + ")", name)
     if found:
         return float(found.group(1))
     try:
@@ -73,7 +74,8 @@ def case_estimates(tables, rate=None):
     est = report.estimates([tables[s] for s in sorted(tables)])
     if rate:
         s_bar = est["s_bar"]
-        est["eta_r"] = s_bar._replace(mean=s_bar.mean / (ETA_F * rate), se=s_bar.se / (ETA_F * rate))
+        scale = ETA_F * rate
+        est["eta_r"] = s_bar._replace(mean=s_bar.mean / scale, se=s_bar.se / scale)
     return est
 
 

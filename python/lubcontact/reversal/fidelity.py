@@ -18,7 +18,11 @@ import subprocess
 import sys
 from typing import NamedTuple
 
-from .. import compare
+import numpy as np
+
+from .. import analysis, compare
+from . import runner
+from .report import estimate_text, estimates
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -58,9 +62,9 @@ VARIANTS = [
     Variant("unbroken", "one unbroken run after reversal (sampling print)",
             ["--override", "sampling", "print"], "protocol"),
     Variant("pre6", "pre-shear strain 6", ["--override", "pre_strain", "6"], "protocol"),
-    Variant("n2000", "N 2000, Stokes limit after reversal", RAMP + N2000, "size"),
-    Variant("legacy_n2000", "legacy_spin_offset yes, N 2000, Stokes limit after reversal",
-            pair_options("legacy_spin_offset yes") + RAMP + N2000, "size"),
+    Variant("n2000", "N 2000", N2000, "size"),
+    Variant("legacy_n2000", "legacy_spin_offset yes, N 2000",
+            pair_options("legacy_spin_offset yes") + N2000, "size"),
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly",
             ["--override", "model", "stock"], "stock"),
 ]
@@ -89,6 +93,99 @@ def ensemble_dir(out, variant):
     return os.path.join(top, found[0]) if found else None
 
 
+# The tables' quantities: (key of report.measurements, heading, the paper's value
+# as physics-notes section 7 states it), each measured on every realisation.
+STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", "0.6"),
+          ("s_l_share", "sigma^l / sigma", "0.4"), ("Zc_steady", "Z_c", "1.5"),
+          ("open_close_ratio", "sigma^l opening / closing", "1"),
+          ("spin_steady", "spin / flow's", "-"), ("Zc_end_rest", "Z_c, end of rest", "~0")]
+REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1"),
+            ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", "~1"),
+            ("s_l_plateau_ratio", "sigma^l plateau 3e-4..1e-2 / steady", "~1.5"),
+            ("s_l_peak_ratio", "sigma^l peak / steady", "~1.5"),
+            ("s_l_peak_strain", "its strain", "~1e-3"),
+            ("s_l_surge", "a surge (share of realisations)", "1"),
+            ("Zhmin_min_strain", "Z_hmin minimum: strain", "~1e-2"),
+            ("Pl_min_share", "min P^l / P", "< 0"),
+            ("spin_at_1e-2", "spin(1e-2) / flow's", "-")]
+
+
+def differs(est, reference):
+    """More than two combined standard errors apart."""
+    difference = abs(est.mean - reference.mean)
+    return difference > 2.0 * np.hypot(est.se, reference.se) and \
+        difference > 1e-6 * abs(reference.mean)
+
+
+def cell(est, reference):
+    """'mean ± se', in bold when it differs from the reference's."""
+    if est is None:
+        return "-"
+    text = estimate_text(est)
+    if reference is not None and est is not reference and differs(est, reference):
+        text = f"**{text}**"
+    return text
+
+
+def table_lines(measured, rows, labels):
+    """A markdown table, one row per variant, one column per quantity."""
+    reference = measured.get("default", {})
+    lines = ["| variant | n | " + " | ".join(h for _, h, _ in rows) + " |",
+             "|---|---|" + "---|" * len(rows),
+             "| paper | | " + " | ".join(p for _, _, p in rows) + " |"]
+    for name, est in measured.items():
+        n = est["s_bar"].n
+        lines.append(f"| {labels[name]} | {n} | " + " | ".join(
+            cell(est.get(k), reference.get(k)) for k, _, _ in rows) + " |")
+    return lines
+
+
+def finished_tables(directory):
+    """{seed: table} of the realisations in directory that ran to their end."""
+    return {seed: t for seed, t in compare.load(directory).items()
+            if runner.finished(directory, seed)}
+
+
+def common_strains(ensembles):
+    """The first ensemble's output strains after reversal that every ensemble spans."""
+    last = min(min(analysis.reversed_phase(t)["strain"][-1] for t in tables.values())
+               for tables in ensembles)
+    first = next(iter(next(iter(ensembles)).values()))
+    strain = analysis.reversed_phase(first)["strain"]
+    return strain[(strain >= compare.STRAINS[0] * (1 - 1e-3)) & (strain <= last * (1 + 1e-9))]
+
+
+def report(out, variants):
+    """DIR/fidelity.md and DIR/fidelity_<group>.png of the variants that have output."""
+    found = {v.name: ensemble_dir(out, v) for v in variants}
+    found = {name: d for name, d in found.items() if d}
+    labels = {v.name: v.label for v in variants}
+    lines = ["# Fidelity study: the section-7 quantities of every variant", "",
+             "Mean ± standard error over realisations (n); **bold**: more than two combined "
+             "standard errors from `default`. Steady values are means over the second half "
+             "of the pre-shear; sigma^l after reversal is over its steady value. Written by "
+             "`python3 -m lubcontact.reversal.fidelity`.", ""]
+    measured = {name: estimates(list(finished_tables(d).values())) for name, d in found.items()}
+    for title, rows in (("Steady state and rest", STEADY), ("After reversal", REVERSAL)):
+        lines += [f"## {title}", ""] + table_lines(measured, rows, labels) + [""]
+    for group in sorted({v.group for v in variants}):
+        members = [v for v in VARIANTS if v.group == group and v.name in found]
+        if "default" in found and all(v.name != "default" for v in members):
+            members.insert(0, BY_NAME["default"])
+        if len(members) < 2:
+            continue
+        loaded = {v.label: finished_tables(found[v.name]) for v in members}
+        strain = common_strains(loaded.values())
+        ensembles = {label: compare.ensemble(tables, strain) for label, tables in loaded.items()}
+        path = os.path.join(out, f"fidelity_{group}.png")
+        compare.draw(ensembles, path)
+        lines += [f"![{group}](fidelity_{group}.png)", ""]
+    path = os.path.join(out, "fidelity.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    return path
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python3 -m lubcontact.reversal.fidelity",
                                      description=__doc__.split("\n\n")[0])
@@ -104,6 +201,7 @@ def main(argv=None):
         for variant in chosen:
             print(f"fidelity: {variant.name}: {variant.label}", flush=True)
             run(variant, args.out, args.jobs)
+    print(f"fidelity: wrote {report(args.out, chosen)}")
     return 0
 
 

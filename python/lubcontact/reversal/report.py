@@ -278,6 +278,7 @@ def measurements(mean, settings):
     m.update(ratios(m, strain, rev))
     if "spin" in mean:
         m["spin_steady"] = analysis.steady_mean(mean, "spin")
+        m["spin_at_1e-2"] = analysis.value_at(strain, rev["spin"], 1e-2)
     return m
 
 
@@ -290,6 +291,7 @@ def ratios(m, strain, rev):
             "s_l_peak_ratio": m["s_l_peak"] / s_l,
             "s_l_plateau_ratio": (float(np.mean(rev["s_l"][plateau])) / s_l
                                   if plateau.any() else float("nan")),
+            "s_l_share": s_l / m["s_bar"],
             "Pl_min_share": m["P_l_min"] / m["P_bar"], "s_min_share": m["s_min"] / m["s_bar"],
             "h_rest_growth": m["h_end_rest"] / m["h_steady"]}
 

@@ -80,7 +80,16 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
             cost = json.load(f)
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
-                                 figures.snapshots(out), cost)
+                                 figures.snapshots(out), cost, model=deck_var(extra, "model"))
+
+
+def deck_var(extra, name, default=None):
+    """The value of -var name in the deck's extra words, or default."""
+    words = list(extra)
+    for k in range(len(words) - 2, -1, -1):
+        if words[k] == "-var" and words[k + 1] == name and k + 2 < len(words):
+            return words[k + 2]
+    return default
 
 
 def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False):

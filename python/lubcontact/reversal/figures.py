@@ -154,8 +154,11 @@ def mean_pdf(case_dir, label, seeds):
 
 
 def case_pdfs(case_dir, seeds):
-    """{moment: (centres, mean PDF(h))} of a case, for a "pdf" panel."""
-    return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")}
+    """{moment: (centres, mean PDF(h))} of a case, for a "pdf" panel: the moments whose
+    snapshots every seed wrote (model stock writes none; its panel stays empty)."""
+    return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")
+            if all(os.path.exists(os.path.join(case_dir, f"pdf_r{seed}_{label}.dat"))
+                   for seed in seeds)}
 
 
 # the dump-image snapshots of realisation 1 (in.reversal's image_prefix)

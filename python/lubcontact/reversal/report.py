@@ -236,8 +236,22 @@ def figure1_shapes(means, settings):
     return shapes(checks)
 
 
-def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None):
-    """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost."""
+# what the report says of the deck's model (in.reversal's variable model)
+STOCK_MODEL_TEXT = (
+    "Model `stock`: LAMMPS's own pair styles (hybrid/overlay gran/hooke/history and "
+    "lubricate/poly, examples/reversal/model_stock.lmp) with the parameters of `base` "
+    "translated, what a LAMMPS user had when the paper was written; not a correct "
+    "reference (lubricate/poly is one-sided for unequal spheres, LAMMPS issue 1933, and "
+    "offsets the spins under fix deform). It measures s, s_l, s_c, P, P_l, P_c, Z_c and the "
+    "spin only: the shapes that need the other columns read nan, and there are no PDF(h) "
+    "snapshots.")
+
+
+def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None,
+                   model=None):
+    """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost.
+
+    model: in.reversal's model if given to the deck (None: lubcontact)."""
     rates = sorted(means)
     lines = [f"# Shear reversal, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = "
@@ -245,6 +259,7 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
              + f", dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
              f"{settings['rest_strain']}/gdot, {settings['realisations']} realisations per rate; "
              f"parameters: potentials/ness_sun.lubcontact `base`. " + wall_text(walls), "",
+             *([STOCK_MODEL_TEXT, ""] if model == "stock" else []),
              f"Numbers below are for St = {stokes_number(rates[-1]):g} (ensemble mean).", "",
              *shape_table(figure1_shapes(means, settings))]
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]

@@ -521,3 +521,91 @@ def test_relative_out_is_taken_from_where_the_driver_was_started(tmp_path, monke
     monkeypatch.chdir(tmp_path)
     reversal.main(["--out", "results/here"])
     assert seen["out"] == os.path.join(str(tmp_path), "results", "here")
+
+
+def tiny_reversal(tmp_path, name, *words, check=True):
+    """in.reversal on 100 spheres with a short protocol (gdot dt 1e-5: 10000 steps to
+    strain 0.1 after reversal); returns (output file, log file, completed process)."""
+    out, log = tmp_path / f"{name}.dat", tmp_path / f"log.{name}"
+    args = [launcher(), "-in", "in.reversal", "-log", str(log), "-screen", "none",
+            "-var", "N", "100", "-var", "pre_strain", "0.03", "-var", "rest_strain", "0.01",
+            "-var", "post_strain", "0.12", "-var", "npoints", "3", "-var", "per_decade", "3",
+            "-var", "gdot", "0.01", "-var", "out", str(out),
+            "-var", "pdf_prefix", str(tmp_path / f"pdf_{name}")] + list(words)
+    done = subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(),
+                          check=check)
+    return out, log, done
+
+
+def test_sampling_print_writes_the_points_of_sampling_runs(tmp_path):
+    runs, _, _ = tiny_reversal(tmp_path, "runs")
+    printed, log, _ = tiny_reversal(tmp_path, "print", "-var", "sampling", "print")
+    a, b = analysis.read_table(str(runs)), analysis.read_table(str(printed))
+    assert list(a) == list(b)
+    np.testing.assert_array_equal(a["phase"], b["phase"])
+    np.testing.assert_array_equal(a["strain"], b["strain"])
+    rev = b["phase"] == 3
+    assert b["strain"][rev][0] == pytest.approx(1e-5) and np.sum(b["strain"][rev] <= 0.1) == 13
+    for name, column in b.items():
+        assert np.all(np.isfinite(column)), name
+    # before reversal the two are the same run
+    before = b["phase"] < 3
+    np.testing.assert_array_equal(a["s"][before], b["s"][before])
+    # the log-spaced part is one run of 10000 steps, then the snapshot's run 0
+    after = log.read_text().split("variable        phase equal 3")[1]
+    assert re.findall(r"for (\d+) steps with", after)[:2] == ["10000", "0"]
+    assert (tmp_path / "pdf_print_reversed.dat").exists()
+
+
+def test_sampling_print_refuses_a_varying_rate(tmp_path):
+    for words in (("-var", "ramp", "yes"), ("-var", "post_rate", "0.5")):
+        _, log, done = tiny_reversal(tmp_path, "bad", "-var", "sampling", "print", *words,
+                                     check=False)
+        assert done.returncode != 0
+        assert "sampling print needs a constant rate after reversal (ramp no, post_rate 1)" \
+            in log.read_text()
+
+
+def test_stock_model_writes_the_columns_it_can_measure(tmp_path):
+    stock, log, _ = tiny_reversal(tmp_path, "stock", "-var", "model", "stock")
+    ours, _, _ = tiny_reversal(tmp_path, "ours")
+    # the pair style as LAMMPS read it (the log's last echo is the substituted line)
+    echoed = log.read_text().splitlines()
+    style = [line.split() for line in echoed if line.startswith("pair_style      hybrid")][-1]
+    assert style[2:9] == ["gran/hooke/history", "20000", "5714.285714", "0.0", "0.0", "0.2", "0"]
+    assert style[9:13] == ["lubricate/poly", "0.1", "1", "0"] and style[15:] == ["1", "0"]
+    # lubricate/poly's cut-offs: a_i + a_j + h_min and a_i + a_j + h_max, radii 0.6/1.4 and 0.6
+    cuts = {}
+    for line in echoed:
+        words = line.split()
+        if words[:1] == ["pair_coeff"] and words[3:4] == ["lubricate/poly"]:
+            cuts[(words[1], words[2])] = words[4:]
+    for (i, j), cut in cuts.items():
+        assert "$" not in " ".join(cut)
+        contact = sum({"1": 0.6 / 1.4, "2": 0.6}[t] for t in (i, j))
+        np.testing.assert_allclose([float(c) for c in cut], [contact + 0.001, contact + 0.05])
+    assert sorted(cuts) == [("1", "1"), ("1", "2"), ("2", "2")]
+    table, reference = analysis.read_table(str(stock)), analysis.read_table(str(ours))
+    assert list(table) == list(reference)
+    np.testing.assert_array_equal(table["strain"], reference["strain"])
+    measured = {"phase", "strain", "s", "s_l", "s_c", "s_r", "P", "P_l", "P_c", "P_r", "Zc",
+                "rate", "spin"}
+    for name, column in table.items():
+        assert np.all(np.isfinite(column) if name in measured else np.isnan(column)), name
+    # the parts add up to the total, and the steady shear stress has our sign and size
+    np.testing.assert_allclose(table["s_l"] + table["s_c"], table["s"], rtol=1e-4, atol=1e-9)
+    np.testing.assert_allclose(table["P_l"] + table["P_c"], table["P"], rtol=1e-4, atol=1e-9)
+    pre = table["phase"] == 1
+    assert 0.5 < table["s"][pre][-1] / reference["s"][pre][-1] < 2.0
+    assert table["Zc"][pre][-1] > 0
+    # lubricate/poly's spin offset: spheres turn faster than the flow
+    assert table["spin"][pre][-1] > 2.0
+    assert not list(tmp_path.glob("pdf_stock_*"))
+    # the driver's averaging and report cope with the nan columns
+    case = tmp_path / "results" / "gdot_0.01"
+    case.mkdir(parents=True)
+    (case / "r1.dat").write_text(stock.read_text())
+    reversal.main(["--no-run", "--realisations", "1", "--override", "rates", "0.01",
+                   "--override", "model", "stock", "--out", str(tmp_path / "results")])
+    text = (tmp_path / "results" / "report.md").read_text()
+    assert "Model `stock`" in text and "nan" in text

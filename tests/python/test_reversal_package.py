@@ -43,7 +43,8 @@ def test_the_decks_are_package_data_with_the_repositorys_layout(tmp_path, monkey
     from conftest import EXAMPLES
     from lubcontact.reversal import runner
     deck = runner.deck_dir()
-    for name in ("in.reversal", "in.cost", "point.lmp", "rate.lmp", "snapshot.lmp"):
+    for name in ("in.reversal", "in.cost", "point.lmp", "rate.lmp", "snapshot.lmp",
+                 "model_lubcontact.lmp", "model_stock.lmp"):
         with open(os.path.join(deck, name)) as f, open(os.path.join(EXAMPLES, "reversal", name)) as g:
             assert f.read() == g.read(), name
     # the decks' own relative paths

@@ -696,3 +696,16 @@ def test_stock_model_writes_the_columns_it_can_measure(tmp_path):
                    "--override", "model", "stock", "--out", str(tmp_path / "results")])
     text = (tmp_path / "results" / "report.md").read_text()
     assert "Model `stock`" in text and "nan" in text
+
+
+def test_zc_p_counts_the_contacts_above_a_fraction_of_the_steady_pressure(tmp_path):
+    # zc_fraction 0 counts every contact, as Zc; a fraction far above any contact's
+    # share of the pressure counts none once the steady pressure is measured
+    every, _, _ = tiny_reversal(tmp_path, "every", "-var", "zc_fraction", "0")
+    none, _, _ = tiny_reversal(tmp_path, "none", "-var", "zc_fraction", "1e3")
+    a, b = analysis.read_table(str(every)), analysis.read_table(str(none))
+    np.testing.assert_array_equal(a["Zc_P"], a["Zc"])
+    assert a["Zc"][0] > 0
+    assert b["Zc_P"][0] == b["Zc"][0]          # the first point: no pressure measured yet
+    assert np.all(b["Zc_P"][1:] == 0.0)
+    np.testing.assert_array_equal(b["Zc"], a["Zc"])

@@ -96,7 +96,8 @@ def ensemble_dir(out, variant):
 # The tables' quantities: (key of report.measurements, heading, the paper's value
 # as physics-notes section 7 states it), each measured on every realisation.
 STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", "0.6"),
-          ("s_l_share", "sigma^l / sigma", "0.4"), ("Zc_steady", "Z_c", "1.5"),
+          ("s_l_share", "sigma^l / sigma", "0.4"), ("Zc_steady", "Z_c", "-"),
+          ("Zc_P_steady", "Z_c above 1e-6 of P", "1.5"),
           ("open_close_ratio", "sigma^l opening / closing", "1"),
           ("spin_steady", "spin / flow's", "-"), ("Zc_end_rest", "Z_c, end of rest", "~0")]
 REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1"),

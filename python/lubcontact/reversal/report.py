@@ -279,6 +279,8 @@ def measurements(mean, settings):
     if "spin" in mean:
         m["spin_steady"] = analysis.steady_mean(mean, "spin")
         m["spin_at_1e-2"] = analysis.value_at(strain, rev["spin"], 1e-2)
+    if "Zc_P" in mean:
+        m["Zc_P_steady"] = analysis.steady_mean(mean, "Zc_P")
     return m
 
 

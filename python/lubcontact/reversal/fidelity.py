@@ -65,8 +65,10 @@ VARIANTS = [
     Variant("n2000", "N 2000", N2000, "size"),
     Variant("legacy_n2000", "legacy_spin_offset yes, N 2000",
             pair_options("legacy_spin_offset yes") + N2000, "size"),
-    Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly",
-            ["--override", "model", "stock"], "stock"),
+    # it costs about 17 times pair lubcontact per step: a shorter protocol
+    Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
+            ["--override", "model", "stock", "--override", "pre_strain", "1.0",
+             "--override", "post_strain", "0.12"], "stock"),
 ]
 BY_NAME = {v.name: v for v in VARIANTS}
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from .. import analysis, compare
 from . import runner
+from .convergence import difference
 from .report import estimate_text, estimates
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
@@ -114,14 +115,15 @@ REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1"),
 
 
 def differs(est, reference):
-    """More than two combined standard errors apart."""
-    difference = abs(est.mean - reference.mean)
-    return difference > 2.0 * np.hypot(est.se, reference.se) and \
-        difference > 1e-6 * abs(reference.mean)
+    """More than two combined standard errors apart, and by more than the 3
+    significant digits the tables print."""
+    relative, inside = difference(est, reference)
+    return not inside and abs(relative) > 1e-3
 
 
 def cell(est, reference):
-    """'mean ± se', in bold when it differs from the reference's."""
+    """'mean ± se', in bold when more than two combined standard errors from the
+    reference's."""
     if est is None:
         return "-"
     text = estimate_text(est)

@@ -43,6 +43,8 @@ def pair_options(words):
 
 RAMP = ["--ramp", "yes"]    # the Stokes limit after reversal (performance.md section 6)
 N2000 = ["--override", "N", "2000", "--override", "post_strain", "0.3"]
+# the paper's N for one realisation: the steady state and the transient to 1e-2
+N5000 = ["--override", "N", "5000", "--override", "post_strain", "0.11", "--realisations", "1"]
 
 VARIANTS = [
     Variant("default", "defaults, St 1e-2", [], "stokes"),
@@ -66,6 +68,9 @@ VARIANTS = [
     Variant("n2000", "N 2000", N2000, "size"),
     Variant("legacy_n2000", "legacy_spin_offset yes, N 2000",
             pair_options("legacy_spin_offset yes") + N2000, "size"),
+    Variant("n5000", "N 5000", N5000, "size"),
+    Variant("legacy_n5000", "legacy_spin_offset yes, N 5000",
+            pair_options("legacy_spin_offset yes") + N5000, "size"),
     # it costs about 17 times pair lubcontact per step: a shorter protocol
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
             ["--override", "model", "stock", "--override", "pre_strain", "1.0",

@@ -70,3 +70,32 @@ def test_labels_and_rates():
     assert convergence.rate_of("/x/gdot_0.0005/") == 0.0005
     assert convergence.rate_of("/x/run", "St 1e-2") == pytest.approx(1e-3)
     assert convergence.rate_of("/x/run", "limit") is None
+
+
+def deck_columns():
+    """The column names of in.reversal's output, from its header line."""
+    deck = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "reversal",
+                        "in.reversal")
+    header = next(line for line in open(deck) if line.startswith('print "# phase'))
+    return header.split('"')[1].lstrip("# ").split()
+
+
+def test_the_driver_report_holds_the_st_convergence_of_its_rates(tmp_path):
+    from lubcontact.reversal import cli
+    out = tmp_path / "run"
+    for rate, transient in (("0.003", 1.0), ("0.0015", 0.5)):
+        folder = write_ensemble(out / f"gdot_{rate}", transient=transient)
+        for name in os.listdir(folder):    # the columns the figures draw, as the deck writes
+            path = os.path.join(folder, name)
+            with open(path) as f:
+                names = f.readline().lstrip("# ").split()
+            data = np.loadtxt(path, ndmin=2)
+            table = {n: data[:, k] for k, n in enumerate(names)}
+            full = [table.get(n, np.zeros(len(data))) for n in deck_columns()]
+            np.savetxt(path, np.column_stack(full), header=" ".join(deck_columns()))
+    assert cli.main(["--no-run", "--scale", "quick", "--realisations", "2",
+                     "--out", str(out)]) == 0
+    text = (out / "report.md").read_text()
+    assert "## Stokes-number convergence" in text
+    assert "| quantity | St 0.03 (2) | St 0.015 (the lowest run) | largest St within 5% |" in text
+    assert (out / "convergence.png").stat().st_size > 0

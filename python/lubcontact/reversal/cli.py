@@ -38,7 +38,7 @@ import os
 import sys
 import time
 
-from . import figures, report, runner
+from . import convergence, figures, report, runner
 from .cost import cost_text, measure_cost
 from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
@@ -79,10 +79,22 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
         with open(path) as f:
             cost = json.load(f)
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
+    st_table = None
+    if len(rates) > 1 and deck_var(extra, "model") in (None, "lubcontact"):
+        # each faster rate against the slowest, the nearest to the Stokes limit run
+        label = lambda r: f"St {stokes_number(r):g}"
+        st_table = convergence.write(os.path.join(out, "convergence"),
+                                     [(label(r), cases_dir(out, r)) for r in rates[1:]],
+                                     (label(rates[0]) + " (the lowest run)",
+                                      cases_dir(out, rates[0])))
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
                                  figures.snapshots(out), cost,
                                  {r: tables[f"gdot_{r:g}"] for r in rates},
-                                 model=deck_var(extra, "model"))
+                                 model=deck_var(extra, "model"), convergence=st_table)
+
+
+def cases_dir(out, rate):
+    return os.path.join(out, f"gdot_{rate:g}")
 
 
 def deck_var(extra, name, default=None):

@@ -171,23 +171,29 @@ def main(argv=None):
     parser.add_argument("--limit", type=compare.labelled, required=True, metavar="LABEL=DIR",
                         help="the Stokes-limit ensemble (e.g. the rate ramp)")
     args = parser.parse_args(argv)
+    print("\n".join(write(args.out, args.case, args.limit)))
+    return 0
+
+
+def write(prefix, case_dirs, limit_dir):
+    """PREFIX.md and PREFIX.png of the cases [(label, DIR)] against the limit
+    (label, DIR); returns the table's lines."""
     cases, labels, counts, curves = {}, {}, {}, {}
-    for label, directory in args.case + [args.limit]:
+    for label, directory in list(case_dirs) + [limit_dir]:
         tables = load(label, directory)
         counts[label] = len(tables)
         curves[label] = compare.ensemble(tables)
         est = case_estimates(tables, rate_of(directory, label))
-        if (label, directory) == args.limit:
+        if (label, directory) == tuple(limit_dir):
             limit = est
         else:
             st = stokes_of(label)
             cases[st], labels[st] = est, label
-    lines = table(cases, labels, limit, args.limit[0], counts)
-    with open(args.out + ".md", "w") as f:
+    lines = table(cases, labels, limit, limit_dir[0], counts)
+    with open(prefix + ".md", "w") as f:
         f.write("\n".join(lines) + "\n")
-    draw(curves, args.out + ".png")
-    print("\n".join(lines))
-    return 0
+    draw(curves, prefix + ".png")
+    return lines
 
 
 if __name__ == "__main__":

@@ -418,10 +418,11 @@ STOCK_MODEL_TEXT = (
 
 
 def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None,
-                   realisations=None, model=None):
+                   realisations=None, model=None, convergence=None):
     """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost;
     realisations: {rate: [tables]} whose spread gives the standard errors; model:
-    in.reversal's model if given to the deck (None: lubcontact)."""
+    in.reversal's model if given to the deck (None: lubcontact); convergence: the
+    lines of the Stokes-number table (convergence.write, DIR/convergence.*)."""
     rates = sorted(means)
     n = len(realisations[rates[-1]]) if realisations else 1
     lines = [f"# Shear reversal, scale `{scale}`", "",
@@ -435,6 +436,11 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
              f"over its {n} realisations. {SHOWN_RULE}", "",
              *shape_table(figure1_shapes(means, settings, realisations))]
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
+    if convergence:
+        lines += ["## Stokes-number convergence", "",
+                  "The faster rates against the slowest (`convergence.md`, "
+                  "`python3 -m lubcontact.reversal.convergence`):", "", *convergence[2:], "",
+                  "![St convergence](convergence.png)", ""]
     if snapshots:
         lines += [f"Snapshots (LAMMPS `dump image` of realisation 1 at St {stokes_number(rates[-1]):g}: "
                   "spheres at their diameters, coloured by their number of touching neighbours "

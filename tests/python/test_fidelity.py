@@ -46,7 +46,7 @@ def test_tables_mark_what_differs_from_default(tmp_path):
     assert legacy[zc].startswith("**") and not default[zc].startswith("**")
     assert float(legacy[zc].strip("*").split()[0]) == pytest.approx(float(default[zc].split()[0]) * 1.2)
     assert not legacy[share].startswith("**")
-    assert rows["paper"][0][share] == "0.6"
+    assert rows["paper"][0][share] == "0.6 ± 0.1"     # report.CRITERIA's
     assert os.path.getsize(os.path.join(out, "fidelity_legacy.png")) > 0
 
 

@@ -23,7 +23,7 @@ import numpy as np
 from .. import analysis, compare
 from . import runner
 from .convergence import difference
-from .report import estimate_text, estimates
+from .report import CRITERIA, estimate_text, estimates
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -101,22 +101,33 @@ def ensemble_dir(out, variant):
     return os.path.join(top, found[0]) if found else None
 
 
-# The tables' quantities: (key of report.measurements, heading, the paper's value
-# as physics-notes section 7 states it), each measured on every realisation.
-STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", "0.6"),
-          ("s_l_share", "sigma^l / sigma", "0.4"), ("Zc_steady", "Z_c", "-"),
-          ("Zc_P_steady", "Z_c above 1e-6 of P", "1.5"),
-          ("open_close_ratio", "sigma^l opening / closing", "1"),
+# The tables' quantities: (key of report.measurements, heading, what the paper
+# says where report.CRITERIA does not give its value), each measured on every
+# realisation.
+STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", ""),
+          ("s_l_share", "sigma^l / sigma", "1 - sigma^c / sigma"), ("Zc_steady", "Z_c", ""),
+          ("Zc_P_steady", "Z_c above 1e-6 of P", "1.5 (its Z_c)"),
+          ("open_close_ratio", "sigma^l opening / closing", ""),
           ("spin_steady", "spin / flow's", "-"), ("Zc_end_rest", "Z_c, end of rest", "~0")]
-REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1"),
-            ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", "~1"),
-            ("s_l_plateau_ratio", "sigma^l plateau 3e-4..1e-2 / steady", "~1.5"),
-            ("s_l_peak_ratio", "sigma^l peak / steady", "~1.5"),
-            ("s_l_peak_strain", "its strain", "~1e-3"),
+REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
+            ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", ""),
+            ("s_l_plateau_ratio", "sigma^l plateau 3e-4..1e-2 / steady", "~1.5 (holds to 1e-2)"),
+            ("s_l_peak_ratio", "sigma^l peak / steady", ""),
+            ("s_l_peak_strain", "its strain", ""),
             ("s_l_surge", "a surge (share of realisations)", "1"),
-            ("Zhmin_min_strain", "Z_hmin minimum: strain", "~1e-2"),
+            ("Zhmin_min_strain", "Z_hmin minimum: strain", ""),
             ("Pl_min_share", "min P^l / P", "< 0"),
             ("spin_at_1e-2", "spin(1e-2) / flow's", "-")]
+PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
+         if c.shape.startswith(("steady", "reversal"))}
+
+
+def paper_value(key, said):
+    """The paper's value of a quantity: report.CRITERIA's, else what the row says."""
+    if key in PAPER:
+        p = PAPER[key]
+        return f"{p.value:g} (x/ {p.precision:g})" if p.log else f"{p.value:g} ± {p.precision:g}"
+    return said
 
 
 def differs(est, reference):
@@ -142,7 +153,7 @@ def table_lines(measured, rows, labels):
     reference = measured.get("default", {})
     lines = ["| variant | n | " + " | ".join(h for _, h, _ in rows) + " |",
              "|---|---|" + "---|" * len(rows),
-             "| paper | | " + " | ".join(p for _, _, p in rows) + " |"]
+             "| paper | | " + " | ".join(paper_value(k, p) for k, _, p in rows) + " |"]
     for name, est in measured.items():
         n = est["s_bar"].n
         lines.append(f"| {labels[name]} | {n} | " + " | ".join(

@@ -34,7 +34,8 @@
 using namespace LAMMPS_NS;
 
 // largest fraction of the stable timestep estimate that keeps results accurate
-static constexpr double ACCURATE_FRACTION = 0.5;
+// (docs/pair_lubcontact.rst, "Stable is not accurate")
+static constexpr double ACCURATE_FRACTION = 0.4;
 using LubContact::dot3;
 using LubContact::Lubrication;
 using LubContact::PumpForm;
@@ -801,7 +802,6 @@ void PairLubContact::estimate_stable_timestep()
                    "timestep {:.4g}; the run is likely to go unstable",
                    update->dt, dt_stable);
   else if (update->dt > ACCURATE_FRACTION * dt_stable)
-    // bench/accuracy.py: steady shear within 0.1 % at 0.35 of the estimate, off by half at 0.7
     error->warning(FLERR,
                    "pair lubcontact: timestep {:.4g} is stable but more than {} of the estimated "
                    "largest stable timestep {:.4g}; accuracy is lost well before stability "

@@ -101,12 +101,12 @@ def test_warning_when_the_timestep_exceeds_the_estimate(tmp_path):
             in above)
 
 
-def test_accuracy_warning_above_half_the_estimate(tmp_path):
+def test_accuracy_warning_above_0_4_of_the_estimate(tmp_path):
     (dt, *_), = estimates(log_of(tmp_path, EQUAL, 1e-5))
-    assert ACCURACY_WARNING not in log_of(tmp_path, EQUAL, 0.45 * dt)
-    between = log_of(tmp_path, EQUAL, 0.55 * dt)
+    assert ACCURACY_WARNING not in log_of(tmp_path, EQUAL, 0.36 * dt)
+    between = log_of(tmp_path, EQUAL, 0.45 * dt)
     assert ACCURACY_WARNING in between and WARNING not in between
-    assert f"use at most {0.5 * dt:.4g}" in between
+    assert f"use at most {0.4 * dt:.4g}" in between
     assert ACCURACY_WARNING not in log_of(tmp_path, EQUAL, 1.1 * dt)    # the stronger one instead
 
 

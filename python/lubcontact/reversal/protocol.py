@@ -46,14 +46,14 @@ SCALES = {
 # own steady total stress ("own") or by the base case's ("base").
 # Repulsion: the same sigma_r/sigma_c needs k_rep in proportion to the rate
 # (see the parameter file), hence a list per scale.  Small h_min needs a smaller
-# timestep (squeeze damping at h_min): pair lubcontact estimates the largest
-# stable one as 3.8e-4 for h_min 1e-4 (dt 0.001 blew up at the start of the
-# shear) and 1.1e-3 for 3e-4 (dt 0.001 ran, but to a steady stress a quarter of
-# its neighbours'); both run at about half their estimate.
+# timestep (squeeze damping at h_min), below the 0.4 of its stable-timestep
+# estimate above which pair lubcontact warns that accuracy is lost (at half
+# the estimate the sampled sigma^l swings by several times its mean:
+# docs/fidelity.md); both run at about a quarter of it.
 SWEEPS = {
     "2a": dict(name="hmin", title="asperity length scale h_min (in d)", column="s_l",
                norm="own", xlog=True,
-               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0002}), ("hmin_3e-4", "3e-4", {"dt": 0.0005}),
+               cases=[("hmin_1e-4", "1e-4", {"dt": 0.0001}), ("hmin_3e-4", "3e-4", {"dt": 0.00025}),
                       ("base", "1e-3", {}),
                       ("hmin_3e-3", "3e-3", {}), ("hmin_1e-2", "1e-2", {})]),
     "2b": dict(name="mu", title="friction coefficient mu_p", column="s", norm="base", xlog=False,

@@ -28,7 +28,8 @@ from . import analysis
 # (column, normalised by the steady value of, label)
 QUANTITIES = [("s", "s", "sigma / steady sigma"), ("s_l", "s", "sigma^l / steady sigma"),
               ("s_c", "s", "sigma^c / steady sigma"), ("P_l", "P", "P^l / steady P"),
-              ("Zc", None, "Z_c"), ("Zhmin", None, "Z_hmin")]
+              ("Zc", None, "Z_c"), ("Zhmin", None, "Z_hmin"),
+              ("spin", None, "spin / flow's")]    # spin: where the tables have it
 STRAINS = (1e-5, 1.0)
 
 
@@ -46,8 +47,9 @@ def after_reversal(table):
     rev = analysis.reversed_phase(table)
     out = {}
     for column, norm, _ in QUANTITIES:
-        scale = analysis.steady_mean(table, norm) if norm else 1.0
-        out[column] = rev[column] / scale
+        if column in rev:
+            scale = analysis.steady_mean(table, norm) if norm else 1.0
+            out[column] = rev[column] / scale
     return rev["strain"], out
 
 
@@ -71,6 +73,8 @@ def ensemble(tables, strain=None):
                                 for c, v in per_seed[s][1].items()})
     out = {}
     for column, _, _ in QUANTITIES:
+        if not all(column in per_seed[s][1] for s in seeds):
+            continue
         values = {s: per_seed[s][1][column] for s in seeds}
         stack = np.array([values[s] for s in seeds])
         se = stack.std(axis=0, ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else 0 * stack[0]
@@ -86,7 +90,7 @@ def compare(reference, variant):
     if len(strain) != len(strain_v) or not np.allclose(strain, strain_v):
         raise ValueError("the ensembles are given at different points (see ensemble())")
     out = {}
-    for column, _, _ in QUANTITIES:
+    for column in shared_columns([ref, var]):
         m_ref, se_ref, v_ref = ref[column]
         m_var, _, v_var = var[column]
         diff = m_var - m_ref
@@ -116,6 +120,8 @@ def report(reference_label, results, counts):
                   "| paired difference | largest abs. difference |",
                   "|---|---|---|---|---|---|---|---|"]
         for column, _, name in QUANTITIES:
+            if column not in comparison:
+                continue
             c = comparison[column]
             lines.append(f"| {name} | {c['within']}/{c['points']} | {c['z_ref']:.2f} | "
                          f"{c['strain']:.3g} | {c['reference']:.4g} ± {c['se_ref']:.2g} | "
@@ -125,12 +131,22 @@ def report(reference_label, results, counts):
     return lines
 
 
+def shared_columns(ensembles):
+    """The columns of QUANTITIES that every ensemble (ensemble()'s dict) has."""
+    return [c for c, _, _ in QUANTITIES if all(c in e for e in ensembles)]
+
+
 def draw(ensembles, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
-    for ax, (column, _, name) in zip(axes.flat, QUANTITIES):
+    columns = shared_columns([data for _, data in ensembles.values()])
+    names = {column: name for column, _, name in QUANTITIES}
+    fig, axes = plt.subplots(2, (len(columns) + 1) // 2, figsize=(4.4 * ((len(columns) + 1) // 2), 7))
+    for ax in axes.flat[len(columns):]:
+        ax.set_visible(False)
+    for ax, column in zip(axes.flat, columns):
+        name = names[column]
         for label, (strain, data) in ensembles.items():
             mean, se, _ = data[column]
             line, = ax.plot(strain, mean, label=label)

@@ -110,6 +110,7 @@ STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", "
           ("open_close_ratio", "sigma^l opening / closing", ""),
           ("spin_steady", "spin / flow's", "-"), ("Zc_end_rest", "Z_c, end of rest", "~0")]
 REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
+            ("s_l_early_min_ratio", "sigma^l minimum 1e-5..2e-4 / steady", "~1"),
             ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", ""),
             ("s_l_plateau_ratio", "sigma^l plateau 3e-4..1e-2 / steady", "~1.5 (holds to 1e-2)"),
             ("s_l_peak_ratio", "sigma^l peak / steady", ""),
@@ -179,7 +180,7 @@ def common_strains(ensembles):
 def report(out, variants):
     """DIR/fidelity.md and DIR/fidelity_<group>.png of the variants that have output."""
     found = {v.name: ensemble_dir(out, v) for v in variants}
-    found = {name: d for name, d in found.items() if d}
+    found = {name: d for name, d in found.items() if d and finished_tables(d)}
     labels = {v.name: v.label for v in variants}
     lines = ["# Fidelity study: the section-7 quantities of every variant", "",
              "Mean ± standard error over realisations (n); **bold**: more than two combined "

@@ -288,7 +288,11 @@ def ratios(m, strain, rev):
     """The measurements the criteria compare, as shares of their steady values."""
     s_l = m["s_l_steady"]
     plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
+    early = (strain >= 1e-5) & (strain < SURGE["window"][0])
     return {"s_l_ratio_1e-5": analysis.value_at(strain, rev["s_l"], 1e-5) / s_l,
+            # the lowest sigma^l before the surge window: a dip the surge would rise from
+            "s_l_early_min_ratio": (float(np.min(rev["s_l"][early])) / s_l
+                                    if early.any() else float("nan")),
             "s_l_ratio_1e-4": m["s_l_at_1e-4"] / s_l,
             "s_l_peak_ratio": m["s_l_peak"] / s_l,
             "s_l_plateau_ratio": (float(np.mean(rev["s_l"][plateau])) / s_l

@@ -709,3 +709,24 @@ def test_zc_p_counts_the_contacts_above_a_fraction_of_the_steady_pressure(tmp_pa
     assert b["Zc_P"][0] == b["Zc"][0]          # the first point: no pressure measured yet
     assert np.all(b["Zc_P"][1:] == 0.0)
     np.testing.assert_array_equal(b["Zc"], a["Zc"])
+
+
+def test_a_packing_written_to_a_path_is_read_back(tmp_path):
+    # out_packing and data take paths (with / and .), which the if command's Boolean
+    # cannot compare as words, and the written packing holds no pair coefficients, so
+    # read_data before pair_style lubcontact reads it
+    packing = tmp_path / "packings" / "p.data"
+    packing.parent.mkdir()
+    built, _, _ = tiny_reversal(tmp_path, "built", "-var", "out_packing", str(packing))
+    assert "Pair Coeffs" not in packing.read_text()
+    read, log, _ = tiny_reversal(tmp_path, "read", "-var", "data", str(packing))
+    text = log.read_text()
+    assert "reversal: done" in text and "read_data " + str(packing) in text
+    assert "packing: N =" not in text                   # in.packing did not run
+    a, b = analysis.read_table(str(built)), analysis.read_table(str(read))
+    assert list(a) == list(b)
+    np.testing.assert_array_equal(a["phase"], b["phase"])
+    np.testing.assert_array_equal(a["strain"], b["strain"])
+    # the same seed and N: the same spheres, so the same first point to rounding
+    first = [a[name][0] for name in a], [b[name][0] for name in b]
+    np.testing.assert_allclose(first[1], first[0], rtol=1e-6, atol=1e-12)

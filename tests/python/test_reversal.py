@@ -730,3 +730,12 @@ def test_a_packing_written_to_a_path_is_read_back(tmp_path):
     # the same seed and N: the same spheres, so the same first point to rounding
     first = [a[name][0] for name in a], [b[name][0] for name in b]
     np.testing.assert_allclose(first[1], first[0], rtol=1e-6, atol=1e-12)
+
+
+def test_stock_model_refuses_another_parameter_set(tmp_path):
+    # a set name with a '.' (no word of the if command's Boolean parser) still
+    # reaches the deck's own message
+    _, log, done = tiny_reversal(tmp_path, "set", "-var", "model", "stock", "-var", "set",
+                                 "mu_0.5", check=False)
+    assert done.returncode != 0
+    assert "model stock has the parameters of set base only, not set mu_0.5" in log.read_text()

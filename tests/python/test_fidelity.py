@@ -33,7 +33,7 @@ def test_tables_mark_what_differs_from_default(tmp_path):
     study_folder(out, "default")
     study_folder(out, "legacy", zc_scale=1.2)
     study_folder(out, "centre", finished=(1,))      # realisation 2 did not finish
-    assert fidelity.main(["--no-run", "--out", out, "--only", "default", "legacy", "centre"]) == 0
+    assert fidelity.main(["--no-run", "--out", out]) == 0
     rows = rows_of(os.path.join(out, "fidelity.md"))
     header = rows["variant"][0]
     zc = header.index("Z_c")
@@ -61,4 +61,4 @@ def test_driver_command_puts_the_variant_after_the_base():
     # every variant's name is unique and its folder a plain name
     names = [v.name for v in fidelity.VARIANTS]
     assert len(set(names)) == len(names) and all(os.sep not in n for n in names)
-    assert all(v.group for v in fidelity.VARIANTS)
+    assert all(n in fidelity.BY_NAME for names in fidelity.FIGURES.values() for n in names)

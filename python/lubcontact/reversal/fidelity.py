@@ -9,7 +9,8 @@ settings of BASE changed by the variant's own arguments; the driver resumes a
 variant whose folder holds finished realisations, so rerunning the study
 runs only what is missing.  Then DIR/fidelity.md tabulates the section-7
 quantities of every variant (mean and standard error over realisations) and
-DIR/fidelity_<group>.png overlays each group's curves after reversal.
+DIR/fidelity_<figure>.png overlays the curves after reversal of each list of
+FIGURES; both cover every variant with finished realisations in DIR.
 """
 
 import argparse
@@ -34,7 +35,6 @@ class Variant(NamedTuple):
     name: str       # its folder under DIR
     label: str
     args: list      # driver arguments after BASE (a later one wins)
-    group: str      # the figure it is drawn in, against "default"
 
 
 def pair_options(words):
@@ -47,36 +47,41 @@ N2000 = ["--override", "N", "2000", "--override", "post_strain", "0.3"]
 N5000 = ["--override", "N", "5000", "--override", "post_strain", "0.11", "--realisations", "1"]
 
 VARIANTS = [
-    Variant("default", "defaults, St 1e-2", [], "stokes"),
-    Variant("st5e-3", "St 5e-3", ["--override", "rates", "0.0005"], "stokes"),
-    Variant("stokes", "Stokes limit after reversal (rate ramp)", RAMP, "stokes"),
-    Variant("series_paper", "series paper", pair_options("series paper"), "model"),
-    Variant("pump_kk", "pump kim/karrila", pair_options("pump kim/karrila"), "model"),
-    Variant("centre", "shear_velocity centre", pair_options("shear_velocity centre"), "model"),
-    Variant("no_overlap_lub", "lubricate_overlaps no", pair_options("lubricate_overlaps no"),
-            "model"),
-    Variant("legacy", "legacy_spin_offset yes", pair_options("legacy_spin_offset yes"),
-            "legacy"),
+    Variant("default", "defaults, St 1e-2", []),
+    Variant("st5e-3", "St 5e-3", ["--override", "rates", "0.0005"]),
+    Variant("stokes", "Stokes limit after reversal (rate ramp)", RAMP),
+    Variant("series_paper", "series paper", pair_options("series paper")),
+    Variant("pump_kk", "pump kim/karrila", pair_options("pump kim/karrila")),
+    Variant("centre", "shear_velocity centre", pair_options("shear_velocity centre")),
+    Variant("no_overlap_lub", "lubricate_overlaps no", pair_options("lubricate_overlaps no")),
+    Variant("legacy", "legacy_spin_offset yes", pair_options("legacy_spin_offset yes")),
     Variant("legacy_st5e-3", "legacy_spin_offset yes, St 5e-3",
-            pair_options("legacy_spin_offset yes") + ["--override", "rates", "0.0005"], "legacy"),
+            pair_options("legacy_spin_offset yes") + ["--override", "rates", "0.0005"]),
     Variant("legacy_stokes", "legacy_spin_offset yes, Stokes limit after reversal",
-            pair_options("legacy_spin_offset yes") + RAMP, "legacy"),
-    Variant("dt_half", "dt 5e-4", ["--override", "dt", "0.0005"], "protocol"),
+            pair_options("legacy_spin_offset yes") + RAMP),
+    Variant("dt_half", "dt 5e-4", ["--override", "dt", "0.0005"]),
     Variant("unbroken", "one unbroken run after reversal (sampling print)",
-            ["--override", "sampling", "print"], "protocol"),
-    Variant("pre6", "pre-shear strain 6", ["--override", "pre_strain", "6"], "protocol"),
-    Variant("n2000", "N 2000", N2000, "size"),
+            ["--override", "sampling", "print"]),
+    Variant("pre6", "pre-shear strain 6", ["--override", "pre_strain", "6"]),
+    Variant("n2000", "N 2000", N2000),
     Variant("legacy_n2000", "legacy_spin_offset yes, N 2000",
-            pair_options("legacy_spin_offset yes") + N2000, "size"),
-    Variant("n5000", "N 5000", N5000, "size"),
+            pair_options("legacy_spin_offset yes") + N2000),
+    Variant("n5000", "N 5000", N5000),
     Variant("legacy_n5000", "legacy_spin_offset yes, N 5000",
-            pair_options("legacy_spin_offset yes") + N5000, "size"),
+            pair_options("legacy_spin_offset yes") + N5000),
     # it costs about 17 times pair lubcontact per step: a shorter protocol
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
             ["--override", "model", "stock", "--override", "pre_strain", "1.0",
-             "--override", "post_strain", "0.12"], "stock"),
+             "--override", "post_strain", "0.12"]),
 ]
 BY_NAME = {v.name: v for v in VARIANTS}
+# DIR/fidelity_<name>.png: the variants each overlays (those with output)
+FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
+           "model": ["default", "series_paper", "pump_kk", "centre", "no_overlap_lub"],
+           "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
+           "protocol": ["default", "dt_half", "unbroken", "pre6"],
+           "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],
+           "stock": ["default", "legacy", "stock"]}
 
 
 def driver_command(variant, out, jobs):
@@ -177,11 +182,11 @@ def common_strains(ensembles):
     return strain[(strain >= compare.STRAINS[0] * (1 - 1e-3)) & (strain <= last * (1 + 1e-9))]
 
 
-def report(out, variants):
-    """DIR/fidelity.md and DIR/fidelity_<group>.png of the variants that have output."""
-    found = {v.name: ensemble_dir(out, v) for v in variants}
+def report(out):
+    """DIR/fidelity.md and DIR/fidelity_<figure>.png of the variants that have output."""
+    found = {v.name: ensemble_dir(out, v) for v in VARIANTS}
     found = {name: d for name, d in found.items() if d and finished_tables(d)}
-    labels = {v.name: v.label for v in variants}
+    labels = {v.name: v.label for v in VARIANTS}
     lines = ["# Fidelity study: the section-7 quantities of every variant", "",
              "Mean ± standard error over realisations (n); **bold**: more than two combined "
              "standard errors from `default`. Steady values are means over the second half "
@@ -190,18 +195,15 @@ def report(out, variants):
     measured = {name: estimates(list(finished_tables(d).values())) for name, d in found.items()}
     for title, rows in (("Steady state and rest", STEADY), ("After reversal", REVERSAL)):
         lines += [f"## {title}", ""] + table_lines(measured, rows, labels) + [""]
-    for group in sorted({v.group for v in variants}):
-        members = [v for v in VARIANTS if v.group == group and v.name in found]
-        if "default" in found and all(v.name != "default" for v in members):
-            members.insert(0, BY_NAME["default"])
+    for figure, names in FIGURES.items():
+        members = [BY_NAME[n] for n in names if n in found]
         if len(members) < 2:
             continue
         loaded = {v.label: finished_tables(found[v.name]) for v in members}
         strain = common_strains(loaded.values())
         ensembles = {label: compare.ensemble(tables, strain) for label, tables in loaded.items()}
-        path = os.path.join(out, f"fidelity_{group}.png")
-        compare.draw(ensembles, path)
-        lines += [f"![{group}](fidelity_{group}.png)", ""]
+        compare.draw(ensembles, os.path.join(out, f"fidelity_{figure}.png"))
+        lines += [f"![{figure}](fidelity_{figure}.png)", ""]
     path = os.path.join(out, "fidelity.md")
     with open(path, "w") as f:
         f.write("\n".join(lines))
@@ -212,7 +214,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python3 -m lubcontact.reversal.fidelity",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--only", nargs="+", choices=sorted(BY_NAME), default=None,
-                        help="run and report these variants only (default: all)")
+                        help="run these variants only (default: all)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--no-run", action="store_true",
                         help="run nothing: report what DIR holds")
@@ -223,7 +225,7 @@ def main(argv=None):
         for variant in chosen:
             print(f"fidelity: {variant.name}: {variant.label}", flush=True)
             run(variant, args.out, args.jobs)
-    print(f"fidelity: wrote {report(args.out, chosen)}")
+    print(f"fidelity: wrote {report(args.out)}")
     return 0
 
 

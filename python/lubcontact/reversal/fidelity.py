@@ -113,7 +113,8 @@ STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", "
           ("s_l_share", "sigma^l / sigma", "1 - sigma^c / sigma"), ("Zc_steady", "Z_c", ""),
           ("Zc_P_steady", "Z_c above 1e-6 of P", "1.5 (its Z_c)"),
           ("open_close_ratio", "sigma^l opening / closing", ""),
-          ("spin_steady", "spin / flow's", "-"), ("Zc_end_rest", "Z_c, end of rest", "~0")]
+          ("Pc_share", "P^c / P", "> 0.5"), ("spin_steady", "spin / flow's", "-"),
+          ("Zc_end_rest", "Z_c, end of rest", "~0")]
 REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
             ("s_l_early_min_ratio", "sigma^l minimum 1e-5..2e-4 / steady", "~1"),
             ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", ""),
@@ -123,6 +124,11 @@ REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
             ("s_l_surge", "a surge (share of realisations)", "1"),
             ("Zhmin_min_strain", "Z_hmin minimum: strain", ""),
             ("Pl_min_share", "min P^l / P", "< 0"),
+            ("s_ln_plateau_share", "sigma^l normal share 3e-4..1e-2", "> 0.5"),
+            ("s_lo_plateau_share", "sigma^l opening share 3e-4..1e-2", "> 0.5"),
+            ("A_xy_sign_change_strain", "A_12 changes sign: strain", "~1"),
+            ("s_min_share", "min sigma / steady", "< 1"),
+            ("Zc_end", "Z_c at the end", "recovers"),
             ("spin_at_1e-2", "spin(1e-2) / flow's", "-")]
 PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
          if c.shape.startswith(("steady", "reversal"))}
@@ -146,7 +152,7 @@ def differs(est, reference):
 def cell(est, reference):
     """'mean ± se', in bold when more than two combined standard errors from the
     reference's."""
-    if est is None:
+    if est is None or not np.isfinite(est.mean):
         return "-"
     text = estimate_text(est)
     if reference is not None and est is not reference and differs(est, reference):

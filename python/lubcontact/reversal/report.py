@@ -297,9 +297,19 @@ def ratios(m, strain, rev):
             "s_l_peak_ratio": m["s_l_peak"] / s_l,
             "s_l_plateau_ratio": (float(np.mean(rev["s_l"][plateau])) / s_l
                                   if plateau.any() else float("nan")),
+            # which parts carry sigma^l over the plateau's strains
+            "s_ln_plateau_share": share(rev, "s_ln", "s_l", plateau),
+            "s_lo_plateau_share": share(rev, "s_lo", "s_l", plateau),
             "s_l_share": s_l / m["s_bar"],
             "Pl_min_share": m["P_l_min"] / m["P_bar"], "s_min_share": m["s_min"] / m["s_bar"],
             "h_rest_growth": m["h_end_rest"] / m["h_steady"]}
+
+
+def share(table, part, whole, rows):
+    """sum of a part over sum of the whole over the rows (nan without rows or columns)."""
+    if not rows.any() or part not in table or whole not in table:
+        return float("nan")
+    return float(np.sum(table[part][rows]) / np.sum(table[whole][rows]))
 
 
 SHOWN_RULE = ("Where the paper states a value (column paper, as read in the shape's wording), "

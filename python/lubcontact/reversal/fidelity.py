@@ -154,6 +154,8 @@ def cell(est, reference):
     reference's."""
     if est is None or not np.isfinite(est.mean):
         return "-"
+    if est.n < 2:    # one realisation: no standard error
+        return estimate_text(est).split(" ±")[0]
     text = estimate_text(est)
     if reference is not None and est is not reference and differs(est, reference):
         text = f"**{text}**"
@@ -194,8 +196,8 @@ def report(out):
     found = {name: d for name, d in found.items() if d and finished_tables(d)}
     labels = {v.name: v.label for v in VARIANTS}
     lines = ["# Fidelity study: the section-7 quantities of every variant", "",
-             "Mean ± standard error over realisations (n); **bold**: more than two combined "
-             "standard errors from `default`. Steady values are means over the second half "
+             "Mean ± standard error over realisations (n; one realisation: its value); "
+             "**bold**: more than two combined standard errors from `default`. Steady values are means over the second half "
              "of the pre-shear; sigma^l after reversal is over its steady value. Written by "
              "`python3 -m lubcontact.reversal.fidelity`.", ""]
     measured = {name: estimates(list(finished_tables(d).values())) for name, d in found.items()}

@@ -7,9 +7,10 @@ Modules: protocol (scales, sweeps, steps of the deck), runner (lmp_lubcontact
 runs, J at a time, and their means), figures (the panels as tables, drawn),
 report (the measured shapes, mean ± SE over realisations, against the physics
 criteria), cost (core-hour estimate), accuracy (what bench/run accuracy
-measured), cli (the command line) and convergence (ensembles at several St
-against the Stokes limit, python3 -m lubcontact.reversal.convergence).  The
-names below are the package's interface.
+measured), cli (the command line), convergence (ensembles at several St
+against the Stokes limit, python3 -m lubcontact.reversal.convergence) and
+fidelity (the study of docs/fidelity.md, python3 -m
+lubcontact.reversal.fidelity).  The names below are the package's interface.
 """
 
 from .accuracy import benchmark_accuracy, benchmark_accuracy_text

@@ -38,7 +38,7 @@ import os
 import sys
 import time
 
-from . import convergence, figures, report, runner
+from . import figures, report, runner
 from .cost import cost_text, measure_cost
 from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
@@ -81,6 +81,9 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
     by_rate = {r: means[f"gdot_{r:g}"] for r in rates}
     st_table = None
     if len(rates) > 1 and deck_var(extra, "model") in (None, "lubcontact"):
+        # imported here: the package imports this module, and convergence runs as
+        # python3 -m lubcontact.reversal.convergence too
+        from . import convergence
         # each faster rate against the slowest, the nearest to the Stokes limit run
         label = lambda r: f"St {stokes_number(r):g}"
         st_table = convergence.write(os.path.join(out, "convergence"),

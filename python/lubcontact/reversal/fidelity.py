@@ -23,8 +23,8 @@ import numpy as np
 
 from .. import analysis, compare
 from . import runner
-from .convergence import difference
-from .report import CRITERIA, estimate_text, estimates
+from .convergence import case_estimates, difference, rate_of
+from .report import CRITERIA, estimate_text
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -109,7 +109,7 @@ def ensemble_dir(out, variant):
 # The tables' quantities: (key of report.measurements, heading, what the paper
 # says where report.CRITERIA does not give its value), each measured on every
 # realisation.
-STEADY = [("s_bar", "steady sigma", "-"), ("contact_share", "sigma^c / sigma", ""),
+STEADY = [("eta_r", "eta / eta_f", "-"), ("contact_share", "sigma^c / sigma", ""),
           ("s_l_share", "sigma^l / sigma", "1 - sigma^c / sigma"), ("Zc_steady", "Z_c", ""),
           ("Zc_P_steady", "Z_c above 1e-6 of P", "1.5 (its Z_c)"),
           ("open_close_ratio", "sigma^l opening / closing", ""),
@@ -200,7 +200,7 @@ def report(out):
              "**bold**: more than two combined standard errors from `default`. Steady values are means over the second half "
              "of the pre-shear; sigma^l after reversal is over its steady value. Written by "
              "`python3 -m lubcontact.reversal.fidelity`.", ""]
-    measured = {name: estimates(list(finished_tables(d).values())) for name, d in found.items()}
+    measured = {name: case_estimates(finished_tables(d), rate_of(d)) for name, d in found.items()}
     for title, rows in (("Steady state and rest", STEADY), ("After reversal", REVERSAL)):
         lines += [f"## {title}", ""] + table_lines(measured, rows, labels) + [""]
     for figure, names in FIGURES.items():

@@ -193,21 +193,22 @@ def common_strains(ensembles):
 def report(out):
     """DIR/fidelity.md and DIR/fidelity_<figure>.png of the variants that have output."""
     found = {v.name: ensemble_dir(out, v) for v in VARIANTS}
-    found = {name: d for name, d in found.items() if d and finished_tables(d)}
+    tables = {name: finished_tables(d) for name, d in found.items() if d}
+    tables = {name: t for name, t in tables.items() if t}
     labels = {v.name: v.label for v in VARIANTS}
     lines = ["# Fidelity study: the section-7 quantities of every variant", "",
              "Mean ± standard error over realisations (n; one realisation: its value); "
              "**bold**: more than two combined standard errors from `default`. Steady values are means over the second half "
              "of the pre-shear; sigma^l after reversal is over its steady value. Written by "
              "`python3 -m lubcontact.reversal.fidelity`.", ""]
-    measured = {name: case_estimates(finished_tables(d), rate_of(d)) for name, d in found.items()}
+    measured = {name: case_estimates(t, rate_of(found[name])) for name, t in tables.items()}
     for title, rows in (("Steady state and rest", STEADY), ("After reversal", REVERSAL)):
         lines += [f"## {title}", ""] + table_lines(measured, rows, labels) + [""]
     for figure, names in FIGURES.items():
-        members = [BY_NAME[n] for n in names if n in found]
+        members = [BY_NAME[n] for n in names if n in tables]
         if len(members) < 2:
             continue
-        loaded = {v.label: finished_tables(found[v.name]) for v in members}
+        loaded = {v.label: tables[v.name] for v in members}
         strain = common_strains(loaded.values())
         ensembles = {label: compare.ensemble(tables, strain) for label, tables in loaded.items()}
         compare.draw(ensembles, os.path.join(out, f"fidelity_{figure}.png"))

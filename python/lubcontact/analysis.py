@@ -70,7 +70,9 @@ def peak(strain, values, lo=None, hi=None):
         mask &= strain <= hi
     if not mask.any():
         raise ValueError("no points in the strain window")
-    k = np.argmax(np.where(mask, values, -np.inf))
+    if np.all(np.isnan(values[mask])):    # a column the run could not measure
+        return float("nan"), float("nan")
+    k = np.nanargmax(np.where(mask, values, -np.inf))
     return float(strain[k]), float(values[k])
 
 

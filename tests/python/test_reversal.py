@@ -179,6 +179,12 @@ def test_figure1_shapes_with_realisations_at_two_rates():
     assert rows[-1][1].startswith("max difference 0.00 ± 0")
 
 
+def test_peak_of_a_column_the_run_could_not_measure_is_nan():
+    strain = np.array([1e-5, 1e-4, 1e-3])
+    assert all(np.isnan(analysis.peak(strain, np.full(3, np.nan))))
+    assert analysis.minimum(strain, np.array([np.nan, 2.0, 1.0])) == (1e-3, 1.0)
+
+
 def test_first_crossing_interpolates():
     assert analysis.first_crossing([0.0, 1.0, 2.0], [-1.0, 1.0, -1.0]) == pytest.approx(0.5)
     assert analysis.first_crossing([0.0, 1.0], [1.0, 2.0], level=1.5) == pytest.approx(0.5)

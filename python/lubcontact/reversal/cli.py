@@ -85,19 +85,14 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
         # python3 -m lubcontact.reversal.convergence too
         from . import convergence
         # each faster rate against the slowest, the nearest to the Stokes limit run
-        label = lambda r: f"St {stokes_number(r):g}"
-        st_table = convergence.write(os.path.join(out, "convergence"),
-                                     [(label(r), cases_dir(out, r)) for r in rates[1:]],
-                                     (label(rates[0]) + " (the lowest run)",
-                                      cases_dir(out, rates[0])))
+        pairs = [(f"St {stokes_number(c['rate']):g}", c["dir"]) for c in cases]    # slowest first
+        st_table = convergence.write(os.path.join(out, "convergence"), pairs[1:],
+                                     (pairs[0][0] + " (the lowest run)", pairs[0][1]))
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
                                  figures.snapshots(out), cost,
                                  {r: tables[f"gdot_{r:g}"] for r in rates},
                                  model=deck_var(extra, "model"), convergence=st_table)
 
-
-def cases_dir(out, rate):
-    return os.path.join(out, f"gdot_{rate:g}")
 
 
 def deck_var(extra, name, default=None):

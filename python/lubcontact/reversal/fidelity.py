@@ -24,7 +24,7 @@ import numpy as np
 from .. import analysis, compare
 from . import runner
 from .convergence import case_estimates, difference, rate_of
-from .report import CRITERIA, estimate_text
+from .report import CRITERIA, estimate_text, paper_value_text
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -136,10 +136,7 @@ PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
 
 def paper_value(key, said):
     """The paper's value of a quantity: report.CRITERIA's, else what the row says."""
-    if key in PAPER:
-        p = PAPER[key]
-        return f"{p.value:g} (x/ {p.precision:g})" if p.log else f"{p.value:g} ± {p.precision:g}"
-    return said
+    return paper_value_text(PAPER[key]) if key in PAPER else said
 
 
 def differs(est, reference):

@@ -191,9 +191,12 @@ def estimate_text(est):
 
 def paper_text(name):
     """The paper's values of a criterion as the report states them ('' if none)."""
-    return " ".join(_prefix(k) + (f"{p.value:g} (x/ {p.precision:g})" if p.log
-                                  else f"{p.value:.3g} ± {p.precision:g}")
-                    for k, p in CRITERIA[name].paper.items())
+    return " ".join(_prefix(k) + paper_value_text(p) for k, p in CRITERIA[name].paper.items())
+
+
+def paper_value_text(p):
+    """One Paper value: 'value ± precision', or for a strain 'value (x/ factor)'."""
+    return f"{p.value:g} (x/ {p.precision:g})" if p.log else f"{p.value:.3g} ± {p.precision:g}"
 
 
 def _prefix(key):

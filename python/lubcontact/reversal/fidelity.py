@@ -45,6 +45,10 @@ RAMP = ["--ramp", "yes"]    # the Stokes limit after reversal (performance.md se
 N2000 = ["--override", "N", "2000", "--override", "post_strain", "0.3"]
 # the paper's N for one realisation: the steady state and the transient to 1e-2
 N5000 = ["--override", "N", "5000", "--override", "post_strain", "0.11", "--realisations", "1"]
+STOCK = ["--override", "model", "stock"]
+# pre-shear 0.5 (steady from about 0.2 at N 5000), rest 0.1, to 0.11 after reversal
+SHORT = ["--override", "pre_strain", "0.5", "--override", "rest_strain", "0.1",
+         "--override", "post_strain", "0.11"]
 
 VARIANTS = [
     Variant("default", "defaults, St 1e-2", []),
@@ -73,6 +77,13 @@ VARIANTS = [
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
             ["--override", "model", "stock", "--override", "pre_strain", "1.0",
              "--override", "post_strain", "0.12"]),
+    # the stock route at the paper's N can afford only a short protocol;
+    # legacy_short measures what shortening it does where both can be run
+    Variant("legacy_short", "legacy_spin_offset yes, short protocol",
+            pair_options("legacy_spin_offset yes") + SHORT),
+    Variant("stock_short", "LAMMPS's styles, short protocol", STOCK + SHORT),
+    Variant("stock_n5000", "LAMMPS's styles, short protocol, N 5000",
+            STOCK + SHORT + ["--override", "N", "5000", "--realisations", "1"]),
 ]
 BY_NAME = {v.name: v for v in VARIANTS}
 # DIR/fidelity_<name>.png: the variants each overlays (those with output)
@@ -81,7 +92,8 @@ FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
            "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
            "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],
-           "stock": ["default", "legacy", "stock"]}
+           "stock": ["default", "legacy", "stock"],
+           "short": ["legacy", "legacy_short", "stock", "stock_short", "stock_n5000"]}
 
 
 def driver_command(variant, out, jobs):

@@ -745,3 +745,43 @@ def test_stock_model_refuses_another_parameter_set(tmp_path):
                                  "mu_0.5", check=False)
     assert done.returncode != 0
     assert "model stock has the parameters of set base only, not set mu_0.5" in log.read_text()
+
+
+def build_packing(tmp_path, *words, check=True):
+    """in.packing on 100 spheres written to tmp_path/p.data; (its path, the log's text)."""
+    packing, log = tmp_path / "p.data", tmp_path / "log.packing"
+    args = [launcher(), "-in", "in.packing", "-log", str(log), "-screen", "none",
+            "-var", "N", "100", "-var", "out_packing", str(packing)] + list(words)
+    subprocess.run(args, cwd=os.path.join(EXAMPLES, "packing"), env=subprocess_env(),
+                   check=check)
+    return packing, log.read_text()
+
+
+def packing_types_and_fraction(path):
+    """({type: count}, solid fraction) of a data file written by in.packing."""
+    lines = path.read_text().splitlines()
+    lengths = [float(b) - float(a) for a, b, *_ in
+               (l.split() for l in lines if l.split()[-1:] in (["xhi"], ["yhi"], ["zhi"]))]
+    start = next(k for k, l in enumerate(lines) if l.startswith("Atoms")) + 2
+    counts, volume = {}, 0.0
+    for line in lines[start:]:
+        if not line.strip():
+            break
+        words = line.split()     # atom_style sphere: id type diameter density x y z ...
+        counts[int(words[1])] = counts.get(int(words[1]), 0) + 1
+        volume += np.pi / 6 * float(words[2]) ** 3
+    return counts, volume / np.prod(lengths)
+
+
+@pytest.mark.parametrize("mixture, small", [("number", 50), ("volume", 73)])
+def test_packing_mixture_by_number_or_by_volume(tmp_path, mixture, small):
+    packing, _ = build_packing(tmp_path, "-var", "mixture", mixture)
+    counts, phi = packing_types_and_fraction(packing)
+    assert counts == {1: small, 2: 100 - small}
+    assert phi == pytest.approx(0.54, rel=1e-6)
+
+
+def test_packing_refuses_another_mixture(tmp_path):
+    packing, log = build_packing(tmp_path, "-var", "mixture", "mass", check=False)
+    assert "in.packing: mixture is mass; expected number or volume" in log
+    assert not packing.exists()

@@ -67,6 +67,7 @@ VARIANTS = [
     Variant("unbroken", "one unbroken run after reversal (sampling print)",
             ["--override", "sampling", "print"]),
     Variant("pre6", "pre-shear strain 6", ["--override", "pre_strain", "6"]),
+    Variant("mix_volume", "mixture by volume", ["--override", "mixture", "volume"]),
     Variant("n2000", "N 2000", N2000),
     Variant("legacy_n2000", "legacy_spin_offset yes, N 2000",
             pair_options("legacy_spin_offset yes") + N2000),
@@ -88,7 +89,8 @@ VARIANTS = [
 BY_NAME = {v.name: v for v in VARIANTS}
 # DIR/fidelity_<name>.png: the variants each overlays (those with output)
 FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
-           "model": ["default", "series_paper", "pump_kk", "centre", "no_overlap_lub"],
+           "model": ["default", "series_paper", "pump_kk", "centre", "no_overlap_lub",
+                     "mix_volume"],
            "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
            "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],

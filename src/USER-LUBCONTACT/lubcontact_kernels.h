@@ -40,6 +40,15 @@ enum class Series : int { Paper = 0, JeffreyOnishi = 1 };
 // surfaces at the gap (with the rotations; frame invariant), or the paper's
 // printed (I - nn)(v_i - v_j) of the centres.
 enum class ShearVelocity : int { Surface = 0, Centre = 1 };
+// What h_min and h_max are: lengths, or multiples of each pair's
+// harmonic-mean diameter 2 d_i d_j / (d_i + d_j).
+enum class GapScale : int { Absolute = 0, PairDiameter = 1 };
+
+// A pair's h_min or h_max, from the pair_coeff value and the radii.
+inline double pair_gap_length(double value, double ai, double aj, GapScale scale)
+{
+  return scale == GapScale::Absolute ? value : value * 4.0 * ai * aj / (ai + aj);
+}
 
 static constexpr double PI = 3.14159265358979323846;
 
@@ -456,7 +465,8 @@ struct PairCoefficients {
 struct PairModel {
   PairCoefficients coeff;
   double ai = -1.0, aj = -1.0;    // no radius matches before the first set_radii
-  double six_pi_eta, pi_eta, inv_hmin;
+  double hmin = 0.0, hmax = 0.0, inv_hmin = 0.0;    // of these radii (set_gap_lengths)
+  double six_pi_eta, pi_eta;
   double overlap_max;    // deepest overlap allowed
   ResistanceCoefficients resistance;
 };
@@ -475,7 +485,16 @@ struct PairStep {
   double overlap_limit;    // fraction of the smaller diameter
   double dt;               // for the history's increment
   bool update_history;     // false while LAMMPS sets up a run (and in single())
+  GapScale gap_scale;
 };
+
+// The pair's h_min and h_max, from the coefficients and the radii.
+inline void set_gap_lengths(PairModel &m, const PairStep &step)
+{
+  m.hmin = pair_gap_length(m.coeff.hmin, m.ai, m.aj, step.gap_scale);
+  m.hmax = pair_gap_length(m.coeff.hmax, m.ai, m.aj, step.gap_scale);
+  m.inv_hmin = 1.0 / m.hmin;
+}
 
 // The model's coefficients (set each pass: fix adapt may change them) ...
 inline void set_coefficients(PairModel &m, const PairCoefficients &c, const PairStep &step)
@@ -483,10 +502,10 @@ inline void set_coefficients(PairModel &m, const PairCoefficients &c, const Pair
   m.coeff = c;
   m.six_pi_eta = 6.0 * PI * c.eta;
   m.pi_eta = PI * c.eta;
-  m.inv_hmin = 1.0 / c.hmin;
   m.overlap_max = step.overlap_limit * 2.0 * (m.ai < m.aj ? m.ai : m.aj);
   // recomputed at set_radii for another form or series (pair_style given again)
   if (m.resistance.form != step.form || m.resistance.series != step.series) m.ai = m.aj = -1.0;
+  if (m.ai > 0.0) set_gap_lengths(m, step);
 }
 
 // ... and its radii; the resistance coefficients only change with them.
@@ -497,6 +516,7 @@ inline void set_radii(PairModel &m, double ai, double aj, const PairStep &step)
   m.aj = aj;
   m.resistance = resistance_coefficients(ai, aj, step.form, step.series);
   m.overlap_max = step.overlap_limit * 2.0 * (ai < aj ? ai : aj);
+  set_gap_lengths(m, step);
 }
 
 // What a pair brings: x_i - x_j and its squared length, v_i - v_j,
@@ -540,11 +560,11 @@ LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const 
   const T r = sqrt(p.rsq);
   const T h = r - (m.ai + m.aj);
   out.h = h;
-  const auto lubricated = h > c.hmin;    // else (every contact) the resistances at h_min
+  const auto lubricated = h > m.hmin;    // else (every contact) the resistances at h_min
   // one division gives 1/r and, where lubricated, 1/h
   const T inv = 1.0 / select(lubricated, r * h, r);
   const T rinv = select(lubricated, h * inv, inv);
-  const T h_eff = select(lubricated, h, all<T>(c.hmin));
+  const T h_eff = select(lubricated, h, all<T>(m.hmin));
   const T h_inv = select(lubricated, r * inv, all<T>(m.inv_hmin));
   const Vec3Of<T> n = rinv * p.del;
   out.n = n;

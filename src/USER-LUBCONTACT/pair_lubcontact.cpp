@@ -40,6 +40,7 @@ using LubContact::dot3;
 using LubContact::Lubrication;
 using LubContact::PumpForm;
 using LubContact::Series;
+using LubContact::GapScale;
 using LubContact::ShearVelocity;
 
 namespace {
@@ -78,6 +79,7 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   pump_form = PumpForm::Seed;
   series = Series::JeffreyOnishi;
   shear_velocity = ShearVelocity::Surface;
+  gap_scale = GapScale::Absolute;
   lubricate_overlaps = true;
   legacy_spin = false;
   overlap_limit = 0.1;
@@ -275,7 +277,7 @@ LubContact::PairStep PairLubContact::pass_settings() const
       ? LubContact::legacy_spin_offset(domain->h_rate, domain->yprd, domain->zprd)
       : LubContact::Vec3{0.0, 0.0, 0.0};
   return {lubrication, pump_form,     series, shear_velocity,         lubricate_overlaps,
-          spin_offset, overlap_limit, dt,     update->setupflag == 0};
+          spin_offset, overlap_limit, dt,     update->setupflag == 0, gap_scale};
 }
 
 /* ---------------------------------------------------------------------- */
@@ -392,6 +394,14 @@ void PairLubContact::settings(int narg, char **arg)
       else
         error->all(FLERR, "pair_style lubcontact: shear_velocity must be surface or centre, not {}",
                    value);
+    } else if (key == "gap_scale") {
+      if (value == "absolute")
+        gap_scale = GapScale::Absolute;
+      else if (value == "diameter")
+        gap_scale = GapScale::PairDiameter;
+      else
+        error->all(FLERR, "pair_style lubcontact: gap_scale must be absolute or diameter, not {}",
+                   value);
     } else if (key == "lubricate_overlaps") {
       lubricate_overlaps =
           LubContact::yes_no_argument(error, FLERR, PAIR_STYLE, "lubricate_overlaps", value);
@@ -418,8 +428,8 @@ void PairLubContact::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "
-                 "shear_velocity, lubricate_overlaps, legacy_spin_offset, overlap_limit, kernel or "
-                 "estimate)", key);
+                 "shear_velocity, gap_scale, lubricate_overlaps, legacy_spin_offset, "
+                 "overlap_limit, kernel or estimate)", key);
     }
     iarg += 2;
   }
@@ -696,16 +706,23 @@ void PairLubContact::warn_if_no_history()
 }
 
 // The series need h_eff / a < 1: h_max must stay below the smallest radius.
-// (Over the type pairs set by pair_coeff: mixed ones, set later, lie between.)
+// (Over the type pairs set by pair_coeff: mixed ones, set later, lie between.
+// With gap_scale diameter the smallest sphere's gap to the largest is the
+// widest against its radius.)
 void PairLubContact::check_hmax_against_radii()
 {
-  double local_min = INFINITY, min_radius;
-  for (int i = 0; i < atom->nlocal; i++) local_min = MIN(local_min, atom->radius[i]);
-  MPI_Allreduce(&local_min, &min_radius, 1, MPI_DOUBLE, MPI_MIN, world);
-  double max_hmax = 0.0;
+  double local_radii[2] = {INFINITY, -INFINITY}, radii[2];    // smallest, -largest
+  for (int i = 0; i < atom->nlocal; i++) {
+    local_radii[0] = MIN(local_radii[0], atom->radius[i]);
+    local_radii[1] = MAX(local_radii[1], -atom->radius[i]);
+  }
+  MPI_Allreduce(local_radii, radii, 2, MPI_DOUBLE, MPI_MIN, world);
+  const double min_radius = radii[0], max_radius = -radii[1];
+  double max_value = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
-      if (setflag[i][j]) max_hmax = MAX(max_hmax, type_coeff[C_HMAX][i][j]);
+      if (setflag[i][j]) max_value = MAX(max_value, type_coeff[C_HMAX][i][j]);
+  const double max_hmax = LubContact::pair_gap_length(max_value, min_radius, max_radius, gap_scale);
   if (max_hmax >= min_radius)
     error->all(FLERR,
                "pair lubcontact: h_max {} must be smaller than the smallest sphere radius {} "
@@ -725,7 +742,9 @@ double PairLubContact::init_one(int i, int j)
     values[k] = type_coeff[k][i][j];
   }
   set_coeff(j, i, values);
-  return maxrad_type[i] + maxrad_type[j] + type_coeff[C_HMAX][i][j];
+  return maxrad_type[i] + maxrad_type[j] +
+      LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], maxrad_type[i], maxrad_type[j],
+                                  gap_scale);
 }
 
 /* ----------------------------------------------------------------------
@@ -760,10 +779,10 @@ void PairLubContact::estimate_stable_timestep()
       const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
       const PairCoefficients c = coefficients(i, j);
-      const Resistance res = pair_resistance(ai, aj, c.hmin, lubrication, pump_form, series);
+      const double hm = pair_gap_length(c.hmin, ai, aj, gap_scale);
+      const Resistance res = pair_resistance(ai, aj, hm, lubrication, pump_form, series);
       const double meff = mi * mj / (mi + mj);
       const double six_pi_eta = 6.0 * PI * c.eta;
-      const double hm = c.hmin;
       const double krep_stiffness = 1.25 * c.krep / (hm * hm * std::sqrt(std::sqrt(hm)));
       // solid-sphere moments of inertia 0.4 m a^2: a tangential push at the
       // surface moves it 3.5 times as far as the same push at the centre
@@ -813,29 +832,31 @@ void PairLubContact::estimate_stable_timestep()
 
 void PairLubContact::write_restart_settings(FILE *fp)
 {
-  const int forms[6] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
+  const int forms[7] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
                         static_cast<int>(series), static_cast<int>(shear_velocity),
-                        lubricate_overlaps ? 1 : 0, legacy_spin ? 1 : 0};
-  fwrite(forms, sizeof(int), 6, fp);
+                        lubricate_overlaps ? 1 : 0, legacy_spin ? 1 : 0,
+                        static_cast<int>(gap_scale)};
+  fwrite(forms, sizeof(int), 7, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
   fwrite(&estimate_flag, sizeof(int), 1, fp);
 }
 
 void PairLubContact::read_restart_settings(FILE *fp)
 {
-  int forms[6];
+  int forms[7];
   if (comm->me == 0) {
-    utils::sfread(FLERR, forms, sizeof(int), 6, fp, nullptr, error);
+    utils::sfread(FLERR, forms, sizeof(int), 7, fp, nullptr, error);
     utils::sfread(FLERR, &overlap_limit, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &estimate_flag, sizeof(int), 1, fp, nullptr, error);
   }
-  MPI_Bcast(forms, 6, MPI_INT, 0, world);
+  MPI_Bcast(forms, 7, MPI_INT, 0, world);
   lubrication = static_cast<Lubrication>(forms[0]);
   pump_form = static_cast<PumpForm>(forms[1]);
   series = static_cast<Series>(forms[2]);
   shear_velocity = static_cast<ShearVelocity>(forms[3]);
   lubricate_overlaps = (forms[4] != 0);
   legacy_spin = (forms[5] != 0);
+  gap_scale = static_cast<GapScale>(forms[6]);
   MPI_Bcast(&overlap_limit, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&estimate_flag, 1, MPI_INT, 0, world);
 }
@@ -887,13 +908,12 @@ double PairLubContact::single(int i, int j, int itype, int jtype, double rsq,
   const double ai = atom->radius[i], aj = atom->radius[j];
   const double h = std::sqrt(rsq) - ai - aj;
   svector[S_GAP] = h;
-  if (h >= type_coeff[C_HMAX][itype][jtype]) return 0.0;
-
   PairStep step = pass_settings();
   step.update_history = false;
   PairModel model;
   set_coefficients(model, coefficients(itype, jtype), step);
   set_radii(model, ai, aj, step);
+  if (h >= model.hmax) return 0.0;
   const Vec3 wi = Vec3::load(atom->omega[i]), wj = Vec3::load(atom->omega[j]);
   PairState<double> pair;
   pair.del = Vec3::load(atom->x[i]) - Vec3::load(atom->x[j]);
@@ -974,15 +994,20 @@ double PairLubContact::memory_usage()
 
 double PairLubContact::atom2cut(int i)
 {
+  const double ai = atom->radius[i];
   double cut_hmax = 0.0;
-  for (int t = 1; t <= atom->ntypes; t++) cut_hmax = MAX(cut_hmax, type_coeff[C_HMAX][atom->type[i]][t]);
-  return 2.0 * atom->radius[i] + cut_hmax;
+  for (int t = 1; t <= atom->ntypes; t++)
+    cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][atom->type[i]][t],
+                                                         ai, ai, gap_scale));
+  return 2.0 * ai + cut_hmax;
 }
 
 double PairLubContact::radii2cut(double r1, double r2)
 {
   double cut_hmax = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = 1; j <= atom->ntypes; j++) cut_hmax = MAX(cut_hmax, type_coeff[C_HMAX][i][j]);
+    for (int j = 1; j <= atom->ntypes; j++)
+      cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], r1, r2,
+                                                           gap_scale));
   return r1 + r2 + cut_hmax;
 }

@@ -97,6 +97,7 @@ class PairLubContact : public Pair {
   LubContact::PumpForm pump_form;
   LubContact::Series series;
   LubContact::ShearVelocity shear_velocity;
+  LubContact::GapScale gap_scale;
   bool lubricate_overlaps;
   bool legacy_spin;         // legacy_spin_offset: lubricate/poly's defect, for comparisons
   double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter

@@ -80,7 +80,8 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
       PairState<double> pair;
       pair.del = xi - Vec3::load(&x[j3]);
       pair.rsq = dot(pair.del, pair.del);
-      const double cut = ai + aj + (touching_only ? 0.0 : model.coeff.hmax);
+      const double cut = ai + aj +
+          (touching_only ? 0.0 : pair_gap_length(model.coeff.hmax, ai, aj, step.gap_scale));
       if (pair.rsq >= cut * cut) {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;
@@ -122,7 +123,7 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
           record.fc_n = out.fc_n;
           record.frep = out.frep;
           record.contact = out.contact;
-          record.below_hmin = (out.h < model.coeff.hmin);
+          record.below_hmin = (out.h < model.hmin);
           store3(record.del, pair.del);
           store3(record.n, out.n);
           store3(record.dvt, out.dvt);
@@ -197,7 +198,7 @@ template <int NEWTON_PAIR> void PairLubContact::eval_batches()
         continue;
       }
       set_radii(model, ai, aj, step);
-      const double cut = ai + aj + (touching_only ? 0.0 : model.coeff.hmax);
+      const double cut = ai + aj + (touching_only ? 0.0 : model.hmax);
       q.cutsq = cut * cut;
     }
 

@@ -117,6 +117,8 @@ CASES = [
      f"{PS}: series must be paper or jeffrey/onishi, not jo"),
     ("style shear_velocity", style("shear_velocity center"),
      f"{PS}: shear_velocity must be surface or centre, not center"),
+    ("style gap_scale", style("gap_scale pair"),
+     f"{PS}: gap_scale must be absolute or diameter, not pair"),
     ("style lubricate_overlaps", style("lubricate_overlaps 1"),
      f"{PS}: lubricate_overlaps must be yes or no, not 1"),
     ("style legacy_spin_offset", style("legacy_spin_offset on"),
@@ -127,7 +129,7 @@ CASES = [
     ("style no value", style("pump seed lubrication"), f"{PS}: keyword lubrication needs a value"),
     ("style unknown", style("squish yes"),
      f"{PS}: unknown keyword squish (expected lubrication, pump, series, shear_velocity, "
-     "lubricate_overlaps, legacy_spin_offset, overlap_limit, kernel or estimate)"),
+     "gap_scale, lubricate_overlaps, legacy_spin_offset, overlap_limit, kernel or estimate)"),
 
     # ---- pair_coeff on the command line: every coefficient's range, finiteness, number
     ("coeff eta -0.5", coeff(eta="-0.5"), f"{PC}: eta must be >= 0, got -0.5"),

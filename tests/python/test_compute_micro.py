@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import fmt, new_lammps
+from conftest import coeff_line, fmt, new_lammps, place_spheres
 from test_compute_stress import (CLUSTER_COEFFS, DENSE_COEFFS, DENSE_FC_MIN, DENSE_PDF,
                                  HIST_STEPS, assert_close, cluster_commands, dense_data,
                                  dense_one_step, global_array, global_vector, reference_records,
@@ -253,3 +253,23 @@ def test_dense_sheared_step_every_entry_against_numpy(dense_data):
     ncontacts = sum(r["h"] < 0 for r in recs)
     assert 0 < actual[Z_C] * len(st["x"]) / 2 < ncontacts
     assert actual[Z_HMIN] > actual[Z_C] and actual[N_OPEN] > 0 and actual[N_CLOSE] > 0
+
+
+def test_gap_scale_diameter_moves_what_counts_as_within_h_min_and_h_max():
+    # spheres of diameter 1.4: with gap_scale diameter h_min 1.4e-3 and h_max
+    # 0.07, so the pair at gap 1.2e-3 is within h_min and the one at 0.06
+    # within h_max; as lengths (1e-3, 0.05) neither is
+    d = 1.4
+    spheres = [dict(x=(0.0, 0.0, 0.0), d=d), dict(x=(d + 1.2e-3, 0.0, 0.0), d=d),
+               dict(x=(0.0, 5.0, 0.0), d=d), dict(x=(d + 0.06, 5.0, 0.0), d=d)]
+    counts = {}
+    for scale in ("absolute", "diameter"):
+        lmp = new_lammps()
+        place_spheres(lmp, spheres, pair_style=f"pair_style lubcontact gap_scale {scale}",
+                      pair_coeff=coeff_line((0.1, 1e-3, 0.05, 2e4, 5714.3, 0.2, 0.0)))
+        lmp.commands_list(["compute m all lubcontact/micro", "thermo_style custom step c_m[1]",
+                           "run 0"])
+        counts[scale] = global_vector(lmp, "m")[[Z_HMIN, Z_ALL]]
+        lmp.close()
+    np.testing.assert_allclose(counts["absolute"], [0.0, 2 / 4])
+    np.testing.assert_allclose(counts["diameter"], [2 / 4, 4 / 4])

@@ -202,6 +202,26 @@ def test_shear_velocity_and_lubricate_overlaps(beta, h, shear, overlaps):
         assert np.abs(default["f"] - want["f"]).max() > 1e-6 * np.abs(default["f"]).max()
 
 
+@pytest.mark.parametrize("ai, aj, h", [(0.7, 0.7, 0.06), (0.3, 0.35, 8e-4), (0.3, 0.35, 3e-3)])
+def test_gap_scale_diameter_scales_h_min_and_h_max_by_the_pairs_diameter(ai, aj, h):
+    # h_min and h_max times the harmonic-mean diameter 2 d_i d_j / (d_i + d_j):
+    # 1.4 for the first pair, whose gap is beyond h_max but within 1.4 h_max
+    # (so the neighbour cutoff must reach it), 0.646 for the others (the first
+    # gap between 0.646 h_min and h_min)
+    d_ij = 4 * ai * aj / (ai + aj)
+    n, vi, vj, wi, wj = case(int(1e4 * h) + 21)
+    out = two_spheres(ai, aj, n, h, vi, vj, wi, wj, style="pair_style lubcontact gap_scale diameter")
+    nn, r, hh = ref.geometry(out["x"][0], out["x"][1], ai, aj)
+    want = ref.lubrication(nn, hh, vi, vj, wi, wj, ai, aj, ETA, H_MIN * d_ij, H_MAX * d_ij)
+    assert_vec(out["f"][0], want["f"])
+    assert_vec(out["torque"][0], want["ti"])
+    absolute = two_spheres(ai, aj, n, h, vi, vj, wi, wj)
+    if h > H_MAX or h < H_MIN:    # there the scale matters
+        assert np.abs(absolute["f"][0] - out["f"][0]).max() > 0.05 * np.abs(want["f"]).max()
+    else:                          # lubricated either way: the same force
+        assert_vec(out["f"][0], absolute["f"][0], rtol=1e-12)
+
+
 def test_pump_forms_differ():
     # the pump option really switches the series (so the test above checks both)
     ai, aj, h = 0.5, 0.7, 2e-3
@@ -392,14 +412,16 @@ def test_virial_of_one_pair(newton):
     np.testing.assert_allclose(p, want, rtol=1e-10, atol=1e-14 * np.abs(want).max())
 
 
-def test_restart_keeps_the_series_and_pump_forms(tmp_path):
+def test_restart_keeps_the_series_pump_and_gap_scale(tmp_path):
     # read_restart restores the style with its settings: the forces after it
-    # are those of series paper and pump kim/karrila, not the defaults
-    ai, aj, h = 0.5, 0.7, 2e-3
+    # are those of series paper, pump kim/karrila and gap_scale diameter (at
+    # this gap, between h_min and h_min d_ij = 1.17 h_min), not the defaults
+    ai, aj, h = 0.5, 0.7, 1.1e-3
     n, vi, vj, wi, wj = case(9)
     xi = XJ + (ai + aj + h) * np.asarray(n)
     spheres = [dict(x=xi, d=2 * ai, v=vi, w=wi), dict(x=XJ, d=2 * aj, v=vj, w=wj)]
-    style = "pair_style lubcontact series paper pump kim/karrila"
+    forms = "pair_style lubcontact series paper pump kim/karrila"
+    style = forms + " gap_scale diameter"
     path = str(tmp_path / "pair.restart")
     lmp = new_lammps()
     place_spheres(lmp, spheres, pair_style=style, pair_coeff=coeff_line(LUB_COEFFS))
@@ -416,6 +438,8 @@ def test_restart_keeps_the_series_and_pump_forms(tmp_path):
     defaults = two_spheres(ai, aj, n, h, vi, vj, wi, wj)
     assert np.abs(defaults["f"] - before["f"]).max() > 1e-5 * np.abs(before["f"]).max()
     assert np.abs(defaults["torque"] - before["torque"]).max() > 1e-3 * np.abs(before["torque"]).max()
+    absolute = two_spheres(ai, aj, n, h, vi, vj, wi, wj, style=forms)
+    assert np.abs(absolute["f"] - before["f"]).max() > 1e-2 * np.abs(before["f"]).max()
 
 
 def test_legacy_spin_offset_warns_and_offsets_the_spins(tmp_path):

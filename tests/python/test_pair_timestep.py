@@ -89,6 +89,24 @@ def test_damped_estimate_follows_the_documented_modes(tmp_path, eta, k_rep):
     assert mode == limiting
 
 
+def test_estimate_at_the_pairs_h_min_with_gap_scale_diameter(tmp_path):
+    # spheres of diameter 1.4: gap_scale diameter puts h_min at 1.4e-3, where
+    # the squeeze damping is weaker, so the estimate is that of h_min 1.4e-3
+    a, eta, kn, kt = 0.7, 1.0, 20000.0, 20000.0 * 2 / 7
+    spheres = [dict(x=(0.0, 0.0, 0.0), d=2 * a), dict(x=(3.0, 0.0, 0.0), d=2 * a)]
+    coeffs = coeff_line((eta, 1e-3, 0.05, kn, kt, 0.2, 0.0))
+    found = {}
+    for scale in ("absolute", "diameter"):
+        log = log_of(tmp_path, spheres, 1e-5, pair_style=f"pair_style lubcontact gap_scale {scale}",
+                     pair_coeff=coeffs)
+        (found[scale], mode, _, _), = estimates(log)
+    m = math.pi / 6 * (2 * a) ** 3
+    sq, _, _ = ref.resistances(a, a, 1e-3 * 2 * a)
+    assert mode == "normal contact spring and squeeze lubrication"
+    assert found["diameter"] == pytest.approx(critical(m / 2, kn, 6 * math.pi * eta * sq), rel=1e-3)
+    assert found["diameter"] > 1.1 * found["absolute"]
+
+
 def test_warning_when_the_timestep_exceeds_the_estimate(tmp_path):
     first = log_of(tmp_path, EQUAL, 1e-5)
     (dt, *_), = estimates(first)

@@ -144,10 +144,10 @@ RandomPair random_pair(std::mt19937 &gen, double ai, double aj)
 PairStep step_of(Lubrication level, PumpForm form, bool update_history,
                  Series series = Series::JeffreyOnishi,
                  ShearVelocity shear_velocity = ShearVelocity::Surface,
-                 bool lubricate_overlaps = true)
+                 bool lubricate_overlaps = true, GapScale gap_scale = GapScale::Absolute)
 {
   return {level, form, series, shear_velocity, lubricate_overlaps, Vec3{0.0, 0.0, 0.0}, 0.1, 1e-3,
-          update_history};
+          update_history, gap_scale};
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)
@@ -230,6 +230,46 @@ TEST(PairForces, OptionsMatchTheNotesTranscription)
       }
     }
   EXPECT_GT(changed, 300);    // the options change the forces (of 600 non-default trials)
+}
+
+// gap_scale diameter: h_min and h_max are multiples of the pair's harmonic-mean
+// diameter 2 d_i d_j / (d_i + d_j), so the forces are those of the absolute
+// lengths h_min d_ij and h_max d_ij.
+TEST(PairForces, GapScaleDiameterIsTheAbsoluteModelAtScaledLengths)
+{
+  const double ai = 0.3, aj = 0.35, dij = 2.0 * (2 * ai) * (2 * aj) / (2 * ai + 2 * aj);
+  EXPECT_DOUBLE_EQ(pair_gap_length(0.001, ai, aj, GapScale::PairDiameter), 0.001 * dij);
+  EXPECT_EQ(pair_gap_length(0.001, ai, aj, GapScale::Absolute), 0.001);
+  EXPECT_DOUBLE_EQ(pair_gap_length(0.05, 0.5, 0.5, GapScale::PairDiameter), 0.05);
+  const PairStep scaled = step_of(Lubrication::Full, PumpForm::Seed, true, Series::JeffreyOnishi,
+                                  ShearVelocity::Surface, true, GapScale::PairDiameter);
+  const PairStep absolute = step_of(Lubrication::Full, PumpForm::Seed, true);
+  const PairModel m = model_of(BASE, ai, aj, scaled);
+  EXPECT_DOUBLE_EQ(m.hmin, BASE.hmin * dij);
+  EXPECT_DOUBLE_EQ(m.hmax, BASE.hmax * dij);
+  PairCoefficients at_lengths = BASE;
+  at_lengths.hmin *= dij;
+  at_lengths.hmax *= dij;
+  const PairModel plain = model_of(BASE, ai, aj, absolute);
+  std::mt19937 gen(77);
+  for (int trial = 0; trial < 200; trial++) {
+    RandomPair p = random_pair(gen, ai, aj);
+    if (trial % 2) {    // between the scaled h_min and the absolute one
+      const Vec3 n = (1.0 / std::sqrt(dot(p.del, p.del))) * p.del;
+      p.del = (ai + aj + 0.8e-3) * n;
+    }
+    const PairResult<double> got = pair_forces(p.state(), m, scaled);
+    const Reference want =
+        reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj), wide(p.u),
+                       at_lengths, Lubrication::Full, PumpForm::Seed, Series::JeffreyOnishi,
+                       scaled.dt, true);
+    expect_close(got.force, want.force, 1e-11, "force", trial);
+    expect_close(got.torque_i, want.torque_i, 1e-11, "torque_i", trial);
+    if (trial % 2) {    // absolute: regularised at h_min 1e-3, a weaker squeeze
+      const PairResult<double> regularised = pair_forces(p.state(), plain, absolute);
+      EXPECT_GT(std::fabs(got.flub_n), 1.2 * std::fabs(regularised.flub_n)) << trial;
+    }
+  }
 }
 
 // legacy_spin_offset: lubricate/poly adds half the tilt rate where minus the

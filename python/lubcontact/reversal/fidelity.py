@@ -58,6 +58,7 @@ VARIANTS = [
     Variant("pump_kk", "pump kim/karrila", pair_options("pump kim/karrila")),
     Variant("centre", "shear_velocity centre", pair_options("shear_velocity centre")),
     Variant("no_overlap_lub", "lubricate_overlaps no", pair_options("lubricate_overlaps no")),
+    Variant("gap_diameter", "gap_scale diameter", pair_options("gap_scale diameter")),
     Variant("legacy", "legacy_spin_offset yes", pair_options("legacy_spin_offset yes")),
     Variant("legacy_st5e-3", "legacy_spin_offset yes, St 5e-3",
             pair_options("legacy_spin_offset yes") + ["--override", "rates", "0.0005"]),
@@ -90,7 +91,7 @@ BY_NAME = {v.name: v for v in VARIANTS}
 # DIR/fidelity_<name>.png: the variants each overlays (those with output)
 FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
            "model": ["default", "series_paper", "pump_kk", "centre", "no_overlap_lub",
-                     "mix_volume"],
+                     "gap_diameter", "mix_volume"],
            "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
            "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],

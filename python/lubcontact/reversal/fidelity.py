@@ -96,7 +96,8 @@ FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
            "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],
            "stock": ["default", "legacy", "stock"],
-           "short": ["legacy", "legacy_short", "stock", "stock_short", "stock_n5000"]}
+           "short": ["legacy", "legacy_short", "stock", "stock_short", "legacy_n5000",
+                     "stock_n5000"]}
 
 
 def driver_command(variant, out, jobs):

@@ -708,16 +708,13 @@ void PairLubContact::warn_if_no_history()
 // The series need h_eff / a < 1: h_max must stay below the smallest radius.
 // (Over the type pairs set by pair_coeff: mixed ones, set later, lie between.
 // With gap_scale diameter the smallest sphere's gap to the largest is the
-// widest against its radius.)
+// widest against its radius; maxrad_type is set before this is called.)
 void PairLubContact::check_hmax_against_radii()
 {
-  double local_radii[2] = {INFINITY, -INFINITY}, radii[2];    // smallest, -largest
-  for (int i = 0; i < atom->nlocal; i++) {
-    local_radii[0] = MIN(local_radii[0], atom->radius[i]);
-    local_radii[1] = MAX(local_radii[1], -atom->radius[i]);
-  }
-  MPI_Allreduce(local_radii, radii, 2, MPI_DOUBLE, MPI_MIN, world);
-  const double min_radius = radii[0], max_radius = -radii[1];
+  double local_min = INFINITY, min_radius, max_radius = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) local_min = MIN(local_min, atom->radius[i]);
+  MPI_Allreduce(&local_min, &min_radius, 1, MPI_DOUBLE, MPI_MIN, world);
+  for (int t = 1; t <= atom->ntypes; t++) max_radius = MAX(max_radius, maxrad_type[t]);
   double max_value = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)

@@ -94,7 +94,6 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
                                  model=deck_var(extra, "model"), convergence=st_table)
 
 
-
 def deck_var(extra, name, default=None):
     """The value of -var name in the deck's extra words, or default."""
     words = list(extra)

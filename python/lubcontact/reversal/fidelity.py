@@ -77,8 +77,7 @@ VARIANTS = [
             pair_options("legacy_spin_offset yes") + N5000),
     # it costs about 17 times pair lubcontact per step: a shorter protocol
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
-            ["--override", "model", "stock", "--override", "pre_strain", "1.0",
-             "--override", "post_strain", "0.12"]),
+            STOCK + ["--override", "pre_strain", "1.0", "--override", "post_strain", "0.12"]),
     # the stock route at the paper's N can afford only a short protocol;
     # legacy_short measures what shortening it does where both can be run
     Variant("legacy_short", "legacy_spin_offset yes, short protocol",

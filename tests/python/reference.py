@@ -1,4 +1,5 @@
-"""Independent NumPy reference of the pair physics (physics-notes.md sections 1-4).
+"""Independent NumPy reference of the pair physics (docs/physics.rst,
+sections Geometry to Repulsion).
 
 Written out from the notes, not from the C++ kernels, so that the tests can
 fail when the package is wrong.  Pure functions: arrays in, arrays out; LAMMPS

@@ -1,6 +1,6 @@
 """compute lubcontact/stress against an independent NumPy evaluation.
 
-The expected values are computed here from physics-notes.md (sections 1-5)
+The expected values are computed here from docs/physics.rst (sections Geometry to Stress)
 and the pair's force law as documented (symmetrised resistances, surface
 relative velocity, linear springs with Coulomb cap, h_eff = max(h, h_min)),
 never from the package's C++ kernels.  The NumPy part (``reference_*``,

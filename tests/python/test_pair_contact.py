@@ -1,5 +1,5 @@
-"""Frictional contact of two explicitly placed spheres (physics-notes.md
-section 3), with the lubrication switched off so the checks are clean:
+"""Frictional contact of two explicitly placed spheres (docs/physics.rst,
+section Contact), with the lubrication switched off so the checks are clean:
 
     delta = -h > 0:  F^n = k_n delta n,   F^t = -k_t u,   |F^t| <= mu_p |F^n|
     u accumulates dv_t dt each step (not while LAMMPS sets up a run), stays in

@@ -1,5 +1,6 @@
 """Lubrication of two explicitly placed spheres against the formulas of
-physics-notes.md section 1-2 (reference.py, NumPy), after `run 0`.
+docs/physics.rst, sections Geometry and Lubrication (reference.py, NumPy),
+after `run 0`.
 
 Written out once more, forces and torques on i (n from j to i):
     dv   = v_i - v_j - (a_i w_i + a_j w_j) x n

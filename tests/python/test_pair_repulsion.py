@@ -1,4 +1,4 @@
-"""Short-range repulsion (physics-notes.md section 4):
+"""Short-range repulsion (docs/physics.rst, section Repulsion):
 
     F^r_i = k (1/h_eff)^(5/4) n   for h < h_max,   h_eff = max(h, h_min),
     F^r_j = -F^r_i, no torque; it adds to lubrication and contact.

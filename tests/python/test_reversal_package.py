@@ -29,7 +29,7 @@ def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
 def test_every_criterion_cites_the_physics_notes_and_reports_use_its_wording():
     from lubcontact.reversal import report
     for name, c in report.CRITERIA.items():
-        assert c.notes.split()[0] in ("4", "7"), name      # physics-notes section
+        assert c.notes.split()[0] in ("4", "7"), name      # docs/physics.rst: Repulsion, What the paper reports
         assert c.shape and isinstance(c.limits, dict), name
         for key, paper in c.paper.items():          # a value the paper states, and how precisely
             assert paper.precision > (1 if paper.log else 0), (name, key)

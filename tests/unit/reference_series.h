@@ -1,5 +1,5 @@
 // Independent long-double transcription of the lubrication resistances of
-// docs/physics-notes.md section 1, from the particle diameters (d_i, d_j) and
+// docs/physics.rst section Lubrication, from the particle diameters (d_i, d_j) and
 // the surface gap h; it never calls lubcontact_kernels.h.  Shared by the
 // unit tests of the resistances and of the whole pair force.
 
@@ -14,7 +14,7 @@ typedef long double ld;
 
 const ld PI_L = 3.141592653589793238462643383279502884L;
 
-/* ---- independent transcription of physics-notes section 1 ----
+/* ---- independent transcription of docs/physics.rst, section Lubrication ----
    a_i = d_i/2, beta = d_j/d_i, xi = h/a_i = 2h/d_i, L = ln(1/xi)             */
 
 struct OneSide {

@@ -1,6 +1,6 @@
 // Unit tests of pair_forces() of lubcontact_kernels.h, the whole model of
 // one pair: as doubles against an independent long-double transcription of
-// docs/physics-notes.md (resistances from reference_series.h, contact and
+// docs/physics.rst (resistances from reference_series.h, contact and
 // repulsion written out here), and as a Batch, lane by lane, against the
 // doubles.
 

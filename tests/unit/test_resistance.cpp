@@ -1,7 +1,7 @@
 // Unit tests of the lubrication resistances in lubcontact_kernels.h.
 //
 // Reference values are transcribed independently, in long double, from
-// docs/physics-notes.md section 1, starting from the particle diameters
+// docs/physics.rst section Lubrication, starting from the particle diameters
 // (d_i, d_j) and the surface gap h; they never call the header's helpers.
 
 #include "lubcontact_kernels.h"

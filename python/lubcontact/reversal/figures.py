@@ -6,7 +6,14 @@ A panel is (file name, [axes]); an axes is a dict:
     source: a key of the sources, or "each" for one line per source of the order list
     ({name} in the label is then the source's label); norm: the column whose steady
     value scales the line, a (source, column) pair, or None for the raw values
-  kind "pdf": the PDF(h) snapshots of source src instead of lines.
+  kind "pdf": the PDF(h) snapshots of source src instead of lines; title: optional.
+
+How they are drawn (draw()): every column has one colour in every panel
+(COLOURS: a contribution's sigma and P share it, P dashed), except in a panel
+whose lines are all "each" lines, where the colour is the source's (one per
+case of a sweep, in the order list; VARIANT_COLOURS); an "each" line among
+other columns keeps its column's colour and takes a line style per source
+(the last of the order, the base case, solid).
 """
 
 import os
@@ -71,6 +78,21 @@ def sweep_panels(figure, keys):
               dict(x="rev", ylabel=ylabel, lines=lines)])]
 
 
+# One colour per column in every panel (a contribution's sigma and P share theirs,
+# P dashed in the tables); the colours of the sources of a panel of "each" lines.
+COLOURS = {"s": "tab:blue", "P": "tab:blue", "s_c": "tab:orange", "P_c": "tab:orange",
+           "s_l": "tab:green", "P_l": "tab:green", "s_r": "tab:red", "P_r": "tab:red",
+           "s_ln": "tab:purple", "s_lt": "tab:brown", "s_lo": "tab:pink", "s_lc": "tab:olive",
+           "Vn": "tab:purple", "Vt": "tab:brown", "h": "goldenrod",
+           "Zc": "black", "Zhmin": "tab:cyan", "Z": "tab:gray", "A_xy": "crimson",
+           "Ac_xy": "crimson"}
+VARIANT_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
+                   "tab:brown", "tab:pink", "tab:olive", "tab:cyan"]
+# line styles of an "each" line among other columns: the last source of the order
+# (Fig. 1: the fastest rate, the base case) solid
+VARIANT_STYLES = ["-", ":", "-.", (0, (5, 1)), (0, (1, 3))]
+
+
 def line_data(sources, order, x, line):
     """[(label, x values, y values)] that one line spec of a panel table draws."""
     src, column, norm, label, _ = line
@@ -91,55 +113,84 @@ def line_data(sources, order, x, line):
     return out
 
 
+def line_styles(spec, line, order):
+    """[(colour, line style)] of the lines one line spec of an axes draws (see the
+    module's docstring): by source in a panel of "each" lines only, else by column."""
+    src, column, _, _, style = line
+    keys = order if src == "each" else [src]
+    specs = spec.get("lines", []) + spec.get("twin", [])
+    if all(ln[0] == "each" for ln in specs):
+        return [(VARIANT_COLOURS[order.index(k) % len(VARIANT_COLOURS)], style) for k in keys]
+    colour = COLOURS.get(column, "tab:gray")
+    if src != "each":
+        return [(colour, style)]
+    n = len(order)
+    return [(colour, VARIANT_STYLES[(n - 1 - order.index(k)) % len(VARIANT_STYLES)])
+            for k in keys]
+
+
+def plot_lines(ax, spec, line, sources, order):
+    """Draw one line spec into ax."""
+    x = spec["x"]
+    for (label, xs, ys), (colour, style) in zip(line_data(sources, order, x, line),
+                                                line_styles(spec, line, order)):
+        ax.plot(xs, ys, ls=style, lw=1, color=colour, label=label)
+    if x == "rev":
+        ax.set_xscale("log")
+
+
+def plot_pdf(ax, spec, sources):
+    """The PDF(h) snapshots of a source."""
+    for moment, (centres, pdf) in sources[spec["src"]].get("pdf", {}).items():
+        ax.plot(centres, pdf, label=moment)
+    ax.set_xlabel("h / d")
+    ax.set_ylabel("PDF(h)")
+
+
+def make_figure(axes_specs, sources, order):
+    """The matplotlib figure of one panel (its axes specs); the caller closes it."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ncol = min(len(axes_specs), 3)
+    nrow = (len(axes_specs) + ncol - 1) // ncol
+    fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
+    for ax, spec in zip(axs.flat, axes_specs):
+        if spec.get("kind") == "pdf":
+            plot_pdf(ax, spec, sources)
+        else:
+            for line in spec["lines"]:
+                plot_lines(ax, spec, line, sources, order)
+            ax.set_xlabel("gdot t" if spec["x"] == "t" else "strain after reversal")
+            ax.set_ylabel(spec.get("ylabel", ""))
+            if spec["x"] == "t":
+                ax.axvline(0, color="k", lw=0.5)
+            if spec.get("twin"):
+                tw = ax.twinx()
+                for line in spec["twin"]:
+                    plot_lines(tw, spec, line, sources, order)
+                tw.set_ylabel(spec.get("twin_ylabel", ""))
+                tw.legend(loc="upper right", fontsize=7)
+        ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
+        if spec.get("title"):
+            ax.set_title(spec["title"], fontsize=9)
+    for ax in list(axs.flat)[len(axes_specs):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return fig
+
+
 def draw(panels, sources, order, outdir):
     """Draw table-driven panels (see FIG1_PANELS); returns the PNG paths.
 
     sources: {key: dict(table=mean, settings=..., label=..., pdf={moment: (centres, pdf)})},
     order: the keys that "each" runs over."""
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    def plot(ax, x, line):
-        style = line[4]
-        for label, xs, ys in line_data(sources, order, x, line):
-            if x == "t":
-                ax.plot(xs, ys, ls=style, lw=1, label=label)
-            else:
-                ax.semilogx(xs, ys, ls=style, lw=1, label=label)
-
     paths = []
     for name, axes_specs in panels:
-        ncol = min(len(axes_specs), 3)
-        nrow = (len(axes_specs) + ncol - 1) // ncol
-        fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
-        for ax, spec in zip(axs.flat, axes_specs):
-            if spec.get("kind") == "pdf":
-                for moment, (centres, pdf) in sources[spec["src"]]["pdf"].items():
-                    ax.plot(centres, pdf, label=moment)
-                ax.set_xlabel("h / d")
-                ax.set_ylabel("PDF(h)")
-            else:
-                for line in spec["lines"]:
-                    plot(ax, spec["x"], line)
-                ax.set_xlabel("gdot t" if spec["x"] == "t" else "strain after reversal")
-                ax.set_ylabel(spec.get("ylabel", ""))
-                if spec["x"] == "t":
-                    ax.axvline(0, color="k", lw=0.5)
-                if spec.get("twin"):
-                    tw = ax.twinx()
-                    tw.set_prop_cycle(color=["tab:brown", "tab:pink", "tab:gray"])
-                    for line in spec["twin"]:
-                        plot(tw, spec["x"], line)
-                    tw.set_ylabel(spec.get("twin_ylabel", ""))
-                    tw.legend(loc="upper right", fontsize=7)
-            if spec.get("title"):
-                ax.set_title(spec["title"], fontsize=9)
-            ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
-        for ax in list(axs.flat)[len(axes_specs):]:
-            ax.set_visible(False)
+        fig = make_figure(axes_specs, sources, order)
         path = os.path.join(outdir, name)
-        fig.tight_layout()
         fig.savefig(path, dpi=90)
         plt.close(fig)
         paths.append(path)

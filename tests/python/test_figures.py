@@ -1,0 +1,115 @@
+"""The figures of the shear-reversal driver (lubcontact.reversal.figures), drawn
+from synthetic tables."""
+
+import os
+
+import matplotlib
+import numpy as np
+from matplotlib.colors import to_rgba
+
+from conftest import EXAMPLES
+from lubcontact.reversal import figures
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def deck_columns():
+    text = open(os.path.join(EXAMPLES, "reversal", "in.reversal")).read()
+    return text.split('print "# phase strain ')[1].split('"')[0].split()
+
+
+def table(seed=0, no_contacts_in_rest=True):
+    """A table with every column of the deck: pre-shear, rest and reversed phases;
+    Zc 0 over the rest (no contacts) when no_contacts_in_rest."""
+    rng = np.random.default_rng(seed)
+    phase = np.array([1] * 6 + [2] * 4 + [3] * 8, dtype=float)
+    strain = np.concatenate([np.linspace(0.25, 1.5, 6), np.linspace(0.125, 0.5, 4),
+                             np.logspace(-5, 0, 8)])
+    out = {"phase": phase, "strain": strain}
+    for column in deck_columns():
+        out[column] = 1.0 + rng.random(len(phase))
+    if no_contacts_in_rest:
+        out["Zc"][phase == 2] = 0.0
+        out["Ac_xy"][phase == 2] = 0.0        # what compute lubcontact/micro writes there
+    return out
+
+
+def sources(keys=("a", "b"), runs=2):
+    settings = dict(pre_strain=1.5, rest_strain=0.5)
+    out = {}
+    for k, key in enumerate(keys):
+        tables = [table(10 * k + r) for r in range(runs)]
+        mean = {c: np.mean([t[c] for t in tables], axis=0) for c in tables[0]}
+        centres = np.linspace(-0.0015, 0.0495, 52)
+        density = np.exp(-centres / 0.01)
+        density[0] = 0.0                         # an empty bin
+        pdf = {m: (centres, density * (j + 1))
+               for j, m in enumerate(("steady", "rest", "reversed"))}
+        out[key] = dict(table=mean, settings=settings, label=f"case {key}", runs=tables, pdf=pdf)
+    out["base"] = dict(out[keys[-1]])
+    return out
+
+
+def all_panels():
+    """Every panel table the driver draws, with the sources and order to draw it."""
+    src = sources()
+    fig3 = sources(("c", "d"))
+    out = [(name, axes, src, ["a", "b"]) for name, axes in figures.FIG1_PANELS]
+    out += [(name, axes, fig3, ["c", "d"]) for name, axes in figures.fig3_panels(["c", "d"])]
+    for f in ("2a", "2b", "2c"):
+        out += [(name, axes, src, ["a", "b"]) for name, axes in figures.sweep_panels(f, ["a", "b"])]
+    return out
+
+
+def drawn(axes, src, order, render=False):
+    fig = figures.make_figure(axes, src, order)
+    if render:                                   # lay out (legend positions)
+        fig.canvas.draw()
+    return fig
+
+
+def data_lines(fig):
+    """(axes, line) of every labelled curve of a figure (not the reversal marker)."""
+    return [(ax, ln) for ax in fig.axes for ln in ax.get_lines()
+            if not ln.get_label().startswith("_")]
+
+
+def test_one_colour_one_meaning_in_every_panel():
+    for name, axes, src, order in all_panels():
+        fig = drawn(axes, src, order)
+        seen, styles = {}, {}
+        for ax, ln in data_lines(fig):
+            key = (to_rgba(ln.get_color()), ln.get_linestyle())
+            label = ln.get_label()
+            # the same curve has the same colour and style in every panel ...
+            assert seen.setdefault(label, key) == key, (name, label)
+            # ... and no two curves of an axes and its twin look alike
+            pair = [a for a in fig.axes if a.bbox.bounds == ax.bbox.bounds]
+            twin = styles.setdefault(tuple(id(a) for a in pair), {})
+            assert twin.setdefault(key, label) == label, (name, label, twin[key])
+        plt.close(fig)
+
+
+def test_fig1a_quantity_colours_and_the_rates():
+    src = sources()
+    name, axes = figures.FIG1_PANELS[0]
+    fig = drawn(axes, src, ["a", "b"])
+    colour = {(ln.get_label()): to_rgba(ln.get_color()) for _, ln in data_lines(fig)}
+    # a contribution's sigma and P share a colour; the rates share sigma's, in two styles
+    assert colour["sigma^c"] == colour["P^c"] != colour["sigma^l"] == colour["P^l"]
+    assert colour["sigma, case a"] == colour["sigma, case b"] == colour["sigma"] == colour["P"]
+    style = {ln.get_label(): ln.get_linestyle() for _, ln in data_lines(fig)}
+    assert style["sigma, case b"] == style["sigma"] == "-" != style["sigma, case a"]
+    plt.close(fig)
+
+
+def test_sweep_cases_keep_their_colour_in_both_panels():
+    src = sources(("a", "b", "c"))
+    (_, axes), = figures.sweep_panels("2b", ["a", "b", "c"])
+    fig = drawn(axes, src, ["a", "b", "c"])
+    by_axes = [[(ln.get_label(), to_rgba(ln.get_color())) for ln in ax.get_lines()
+                if not ln.get_label().startswith("_")] for ax in fig.axes]
+    assert by_axes[0] == by_axes[1]
+    assert len({c for _, c in by_axes[0]}) == 3
+    plt.close(fig)

@@ -5,6 +5,7 @@ import os
 
 import matplotlib
 import numpy as np
+from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
 
 from conftest import EXAMPLES
@@ -44,7 +45,7 @@ def sources(keys=("a", "b"), runs=2):
         centres = np.linspace(-0.0015, 0.0495, 52)
         density = np.exp(-centres / 0.01)
         density[0] = 0.0                         # an empty bin
-        pdf = {m: (centres, density * (j + 1))
+        pdf = {m: (centres, density * (j + 1), 0.1 * np.ones(52))
                for j, m in enumerate(("steady", "rest", "reversed"))}
         out[key] = dict(table=mean, settings=settings, label=f"case {key}", runs=tables, pdf=pdf)
     out["base"] = dict(out[keys[-1]])
@@ -113,3 +114,24 @@ def test_sweep_cases_keep_their_colour_in_both_panels():
     assert by_axes[0] == by_axes[1]
     assert len({c for _, c in by_axes[0]}) == 3
     plt.close(fig)
+
+
+def test_se_bands_from_two_realisations_only():
+    for runs in (2, 1):
+        src = sources(runs=runs)
+        for name, axes in figures.FIG1_PANELS[:4]:
+            fig = drawn(axes, src, ["a", "b"])
+            for ax in fig.axes:
+                bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+                curves = [ln for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+                assert len(bands) == (len(curves) if runs == 2 else 0), (name, runs)
+            plt.close(fig)
+
+
+def test_se_band_is_mean_plus_minus_standard_error():
+    src = sources()
+    a, b = src["a"]["runs"]
+    (_, xs, ys, se), = figures.line_bands(src, ["a"], "rev", ("a", "Zc", None, "Z_c", "-"))
+    rev = a["phase"] == 3
+    np.testing.assert_allclose(ys, (a["Zc"][rev] + b["Zc"][rev]) / 2)
+    np.testing.assert_allclose(se, np.abs(a["Zc"][rev] - b["Zc"][rev]) / 2)

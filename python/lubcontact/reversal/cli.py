@@ -69,7 +69,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
              for r in rates]
     means, tables, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
     seeds = range(1, settings["realisations"] + 1)
-    sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
+    sources = {c["key"]: dict(table=means[c["key"]], settings=settings, runs=tables[c["key"]],
                               label=f"St {stokes_number(c['rate']):g}") for c in cases}
     sources["base"] = dict(sources[f"gdot_{fastest:g}"],
                            pdf=figures.case_pdfs(os.path.join(out, f"gdot_{fastest:g}"), seeds))
@@ -117,7 +117,8 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=Fal
     means, tables, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
-                              pdf=figures.case_pdfs(c["dir"], seeds)) for c in cases}
+                              runs=tables[c["key"]], pdf=figures.case_pdfs(c["dir"], seeds))
+               for c in cases}
     keys = [c["key"] for c in cases]
     panels = figures.fig3_panels(keys) if figure == "3" else figures.sweep_panels(figure, keys)
     paths = figures.draw(panels, sources, keys, out)

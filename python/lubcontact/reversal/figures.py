@@ -13,7 +13,9 @@ How they are drawn (draw()): every column has one colour in every panel
 whose lines are all "each" lines, where the colour is the source's (one per
 case of a sweep, in the order list; VARIANT_COLOURS); an "each" line among
 other columns keeps its column's colour and takes a line style per source
-(the last of the order, the base case, solid).
+(the last of the order, the base case, solid).  A source's realisations
+(runs: their tables) give each line a band of mean ± standard error when
+there are two or more.
 """
 
 import os
@@ -93,24 +95,43 @@ VARIANT_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple
 VARIANT_STYLES = ["-", ":", "-.", (0, (5, 1)), (0, (1, 3))]
 
 
-def line_data(sources, order, x, line):
-    """[(label, x values, y values)] that one line spec of a panel table draws."""
+def ensemble_column(source, column):
+    """(mean, standard error or None) of a column of a source: over its realisations
+    (runs) when it has two or more, else the table's."""
+    runs = source.get("runs") or []
+    if len(runs) < 2:
+        return np.asarray(source["table"][column], dtype=float), None
+    values = np.array([np.asarray(t[column], dtype=float) for t in runs])
+    return values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(len(runs))
+
+
+def line_bands(sources, order, x, line):
+    """[(label, x values, y values, standard error or None)] that one line spec of a
+    panel table draws (see line_data)."""
     src, column, norm, label, _ = line
     out = []
     for key in (order if src == "each" else [src]):
         table, settings = sources[key]["table"], sources[key]["settings"]
-        y = np.asarray(table[column], dtype=float)
+        y, se = ensemble_column(sources[key], column)
         if norm is not None:
             nsrc, ncol = norm if isinstance(norm, tuple) else (key, norm)
-            y = y / analysis.steady_mean(sources[nsrc]["table"], ncol)
+            scale = analysis.steady_mean(sources[nsrc]["table"], ncol)
+            y = y / scale
+            se = None if se is None else se / abs(scale)
         name = label.format(name=sources[key]["label"])
         if x == "t":
             out.append((name, analysis.paper_time(table, settings["pre_strain"],
-                                                  settings["rest_strain"]), y))
+                                                  settings["rest_strain"]), y, se))
         else:
             rev = table["phase"] == analysis.PHASE_REVERSED
-            out.append((name, np.asarray(table["strain"])[rev], y[rev]))
+            out.append((name, np.asarray(table["strain"])[rev], y[rev],
+                        None if se is None else se[rev]))
     return out
+
+
+def line_data(sources, order, x, line):
+    """[(label, x values, y values)] that one line spec of a panel table draws."""
+    return [(label, xs, ys) for label, xs, ys, _ in line_bands(sources, order, x, line)]
 
 
 def line_styles(spec, line, order):
@@ -130,19 +151,25 @@ def line_styles(spec, line, order):
 
 
 def plot_lines(ax, spec, line, sources, order):
-    """Draw one line spec into ax."""
+    """Draw one line spec into ax, with its SE band where there is one."""
     x = spec["x"]
-    for (label, xs, ys), (colour, style) in zip(line_data(sources, order, x, line),
-                                                line_styles(spec, line, order)):
+    for (label, xs, ys, se), (colour, style) in zip(line_bands(sources, order, x, line),
+                                                    line_styles(spec, line, order)):
         ax.plot(xs, ys, ls=style, lw=1, color=colour, label=label)
+        if se is not None:
+            ax.fill_between(xs, ys - se, ys + se, color=colour, alpha=0.2, lw=0)
     if x == "rev":
         ax.set_xscale("log")
 
 
 def plot_pdf(ax, spec, sources):
-    """The PDF(h) snapshots of a source."""
-    for moment, (centres, pdf) in sources[spec["src"]].get("pdf", {}).items():
-        ax.plot(centres, pdf, label=moment)
+    """The PDF(h) snapshots of a source, with their SE bands where there are some."""
+    for moment, curve in sources[spec["src"]].get("pdf", {}).items():
+        centres, pdf = np.asarray(curve[0], dtype=float), np.asarray(curve[1], dtype=float)
+        line, = ax.plot(centres, pdf, label=moment)
+        if len(curve) > 2 and curve[2] is not None:
+            se = np.asarray(curve[2], dtype=float)
+            ax.fill_between(centres, pdf - se, pdf + se, color=line.get_color(), alpha=0.2, lw=0)
     ax.set_xlabel("h / d")
     ax.set_ylabel("PDF(h)")
 
@@ -184,7 +211,8 @@ def make_figure(axes_specs, sources, order):
 def draw(panels, sources, order, outdir):
     """Draw table-driven panels (see FIG1_PANELS); returns the PNG paths.
 
-    sources: {key: dict(table=mean, settings=..., label=..., pdf={moment: (centres, pdf)})},
+    sources: {key: dict(table=mean, settings=..., label=..., runs=[the realisations'
+    tables] (optional: the SE bands), pdf={moment: (centres, pdf[, se])})},
     order: the keys that "each" runs over."""
     import matplotlib.pyplot as plt
     paths = []
@@ -198,14 +226,17 @@ def draw(panels, sources, order, outdir):
 
 
 def mean_pdf(case_dir, label, seeds):
-    """(centres, mean PDF(h)) of the snapshot label over the seeds of a case."""
+    """(centres, mean PDF(h), its standard error or None) of the snapshot label over
+    the seeds of a case (the SE from two seeds on)."""
     curves = [analysis.pdf_table(os.path.join(case_dir, f"pdf_r{seed}_{label}.dat"))
               for seed in seeds]
-    return curves[0][0], np.mean([c[1] for c in curves], axis=0)
+    values = np.array([c[1] for c in curves])
+    se = values.std(axis=0, ddof=1) / np.sqrt(len(curves)) if len(curves) > 1 else None
+    return curves[0][0], values.mean(axis=0), se
 
 
 def case_pdfs(case_dir, seeds):
-    """{moment: (centres, mean PDF(h))} of a case, for a "pdf" panel: the moments whose
+    """{moment: (centres, mean PDF(h), SE)} of a case, for a "pdf" panel: the moments whose
     snapshots every seed wrote (model stock writes none; its panel stays empty)."""
     return {label: mean_pdf(case_dir, label, seeds) for label in ("steady", "rest", "reversed")
             if all(os.path.exists(os.path.join(case_dir, f"pdf_r{seed}_{label}.dat"))

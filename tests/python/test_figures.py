@@ -5,6 +5,7 @@ import os
 
 import matplotlib
 import numpy as np
+import pytest
 from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
 
@@ -74,6 +75,36 @@ def data_lines(fig):
     """(axes, line) of every labelled curve of a figure (not the reversal marker)."""
     return [(ax, ln) for ax in fig.axes for ln in ax.get_lines()
             if not ln.get_label().startswith("_")]
+
+
+def test_ac12_is_nan_where_there_are_no_contacts():
+    src = sources()
+    name, axes = [p for p in figures.FIG1_PANELS if p[0] == "figA1_Z_Ac.png"][0]
+    fig = drawn(axes, src, ["a", "b"])
+    ac = [ln for _, ln in data_lines(fig) if ln.get_label() == "A_c,12"]
+    assert len(ac) == 2
+    t = ac[0].get_xdata()
+    rest = (t > -0.5) & (t <= 0.0)               # the rest: Zc 0 in every realisation
+    y = np.asarray(ac[0].get_ydata(), dtype=float)
+    assert rest.sum() == 4 and np.all(np.isnan(y[rest]))
+    assert np.all(np.isfinite(y[~rest]))
+    plt.close(fig)
+
+
+def test_ac12_ensemble_counts_only_realisations_with_contacts():
+    a, b = table(1), table(2)
+    b["Zc"][0] = 0.0                             # b has no contacts at the first point
+    b["Ac_xy"][0] = 0.0
+    mean, se = figures.ensemble_column(dict(table=a, runs=[a, b]), "Ac_xy")
+    assert mean[0] == pytest.approx(a["Ac_xy"][0])
+    assert np.isnan(se[0])                       # one realisation: no spread
+    w = np.array([a["Zc"][1], b["Zc"][1]])
+    assert mean[1] == pytest.approx((w * [a["Ac_xy"][1], b["Ac_xy"][1]]).sum() / w.sum())
+    assert np.all(np.isnan(mean[a["phase"] == 2]))
+    # the mean table alone (no realisations): nan where its Zc is 0
+    mean, se = figures.ensemble_column(dict(table=a), "Ac_xy")
+    assert se is None and np.all(np.isnan(mean[a["phase"] == 2]))
+    assert np.all(np.isfinite(mean[a["phase"] != 2]))
 
 
 def test_one_colour_one_meaning_in_every_panel():

@@ -15,10 +15,12 @@ case of a sweep, in the order list; VARIANT_COLOURS); an "each" line among
 other columns keeps its column's colour and takes a line style per source
 (the last of the order, the base case, solid).  A source's realisations
 (runs: their tables) give each line a band of mean ± standard error when
-there are two or more.
+there are two or more.  A_c,12 is not a number where there is no contact
+(MASKED: drawn as a gap).
 """
 
 import os
+import warnings
 
 import numpy as np
 
@@ -93,15 +95,36 @@ VARIANT_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple
 # line styles of an "each" line among other columns: the last source of the order
 # (Fig. 1: the fastest rate, the base case) solid
 VARIANT_STYLES = ["-", ":", "-.", (0, (5, 1)), (0, (1, 3))]
+# columns that are not a number where a count column is zero: the mechanical fabric
+# A_c,12 of no contacts (compute lubcontact/micro writes 0 there)
+MASKED = {"Ac_xy": "Zc"}
+
+
+def masked_column(table, column):
+    """A column as floats, nan where its MASKED count column is zero."""
+    y = np.asarray(table[column], dtype=float)
+    if column in MASKED and MASKED[column] in table:
+        y = np.where(np.asarray(table[MASKED[column]], dtype=float) > 0, y, np.nan)
+    return y
 
 
 def ensemble_column(source, column):
     """(mean, standard error or None) of a column of a source: over its realisations
-    (runs) when it has two or more, else the table's."""
+    (runs) when it has two or more, weighting a MASKED column by its count (so that
+    realisations without contacts do not count and none gives nan); else the table's."""
     runs = source.get("runs") or []
     if len(runs) < 2:
-        return np.asarray(source["table"][column], dtype=float), None
+        return masked_column(source["table"], column), None
     values = np.array([np.asarray(t[column], dtype=float) for t in runs])
+    if column in MASKED and all(MASKED[column] in t for t in runs):
+        weights = np.array([np.asarray(t[MASKED[column]], dtype=float) for t in runs])
+        total, count = weights.sum(axis=0), (weights > 0).sum(axis=0)
+        values = np.where(weights > 0, values, np.nan)
+        with warnings.catch_warnings(), np.errstate(invalid="ignore", divide="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)    # no or one realisation
+            mean = np.where(total > 0, np.nansum(weights * values, axis=0) / total, np.nan)
+            se = np.where(count > 1, np.nanstd(values, axis=0, ddof=1) / np.sqrt(count), np.nan)
+        return mean, se
     return values.mean(axis=0), values.std(axis=0, ddof=1) / np.sqrt(len(runs))
 
 

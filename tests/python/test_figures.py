@@ -2,6 +2,7 @@
 from synthetic tables."""
 
 import os
+import re
 
 import matplotlib
 import numpy as np
@@ -105,6 +106,24 @@ def test_ac12_ensemble_counts_only_realisations_with_contacts():
     mean, se = figures.ensemble_column(dict(table=a), "Ac_xy")
     assert se is None and np.all(np.isnan(mean[a["phase"] == 2]))
     assert np.all(np.isfinite(mean[a["phase"] != 2]))
+
+
+def test_every_panel_carries_a_letter():
+    for name, axes, src, order in all_panels():
+        fig = drawn(axes, src, order)
+        letters = [ax.get_title(loc="left") for ax in fig.axes if ax.get_title(loc="left")]
+        assert len(letters) == len(axes), name
+        assert all(re.match(r"^\([a-z]\)'?( |$)", text) for text in letters), (name, letters)
+        plt.close(fig)
+
+
+def test_fig1_letters_follow_the_paper():
+    titles = {name: [spec.get("letter") for spec in axes] for name, axes in figures.FIG1_PANELS}
+    assert titles["fig1a_stress.png"] == ["(a)", "(a) inset"]
+    assert titles["fig1b_lubrication.png"] == ["(b)", "(b) inset"]
+    assert titles["fig1c_microstructure.png"] == ["(c)", "(c) inset"]
+    fig3 = [spec["letter"] for spec in figures.fig3_panels(["c", "d"])[0][1]]
+    assert fig3[0] == "(a)" and fig3[3] == "(b)"
 
 
 def test_one_colour_one_meaning_in_every_panel():

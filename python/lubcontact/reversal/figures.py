@@ -6,7 +6,9 @@ A panel is (file name, [axes]); an axes is a dict:
     source: a key of the sources, or "each" for one line per source of the order list
     ({name} in the label is then the source's label); norm: the column whose steady
     value scales the line, a (source, column) pair, or None for the raw values
-  kind "pdf": the PDF(h) snapshots of source src instead of lines; title: optional.
+  kind "pdf": the PDF(h) snapshots of source src instead of lines;
+  letter: the panel's letter as the paper's figure names it, e.g. "(a) inset"
+    (default: (a), (b), ... in the order of the file's axes); title: optional.
 
 How they are drawn (draw()): every column has one colour in every panel
 (COLOURS: a contribution's sigma and P share it, P dashed), except in a panel
@@ -31,43 +33,49 @@ STRESS = [("base", "s", "s", "sigma", "-"), ("base", "s_c", "s", "sigma^c", "-")
           ("base", "s_l", "s", "sigma^l", "-")]
 FIG1_PANELS = [
     ("fig1a_stress.png", [
-        dict(x="t", ylabel="stress / steady total", lines=[("each", "s", "s", "sigma, {name}", "-")]
+        dict(x="t", ylabel="stress / steady total", letter="(a)",
+             lines=[("each", "s", "s", "sigma, {name}", "-")]
              + STRESS[1:] + [("base", "P", "P", "P", "--"), ("base", "P_c", "P", "P^c", "--"),
                              ("base", "P_l", "P", "P^l", "--")]),
-        dict(x="rev", ylabel="stress / steady total", lines=STRESS + [("base", "P_l", "P", "P^l", "--")])]),
+        dict(x="rev", ylabel="stress / steady total", letter="(a) inset",
+             lines=STRESS + [("base", "P_l", "P", "P^l", "--")])]),
     ("fig1b_lubrication.png", [
-        dict(x="rev", ylabel="stress / steady total",
+        dict(x="rev", ylabel="stress / steady total", letter="(b)",
              lines=[("base", c, "s", f"sigma^l {n}", "-") for c, n in
                     (("s_ln", "normal"), ("s_lt", "tangential"), ("s_lo", "opening"), ("s_lc", "closing"))]),
-        dict(x="rev", ylabel="scaled by steady value",
+        dict(x="rev", ylabel="scaled by steady value", letter="(b) inset",
              lines=[("base", "h", "h", "<h>/<h> steady", "-"), ("base", "Vn", "Vn", "<V_n>/<V_n> steady", "-"),
                     ("base", "Vt", "Vn", "<V_t>/<V_n> steady", "-")])]),
     ("fig1c_microstructure.png", [
-        dict(x="t", ylabel="Z_c", lines=[("base", "Zc", None, "Z_c", "-")],
+        dict(x="t", ylabel="Z_c", letter="(c)", lines=[("base", "Zc", None, "Z_c", "-")],
              twin=[("base", "A_xy", None, "A_12", "-")], twin_ylabel="A_12"),
-        dict(x="rev", ylabel="coordination",
+        dict(x="rev", ylabel="coordination", letter="(c) inset",
              lines=[("base", "Zc", None, "Z_c", "-"), ("base", "Zhmin", None, "Z_hmin", "-")])]),
     ("figA1_Z_Ac.png", [
         dict(x="t", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
              twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12"),
         dict(x="rev", ylabel="Z (h < h_max)", lines=[("base", "Z", None, "Z", "-")],
              twin=[("base", "Ac_xy", None, "A_c,12", "-")], twin_ylabel="A_c,12")]),
-    ("figA2a_pdf_h.png", [dict(kind="pdf", src="base")]),
+    ("figA2a_pdf_h.png", [dict(kind="pdf", src="base", letter="(a)")]),
 ]
 
 
 def fig3_panels(keys):
     """Fig. 3 (a) and (b), one row per case, and the PDF(h) appendix of both."""
     axes = []
-    for key in keys:
+    for key, letter in zip(keys, letters()):
         lines = [(key, c, "s", label, "-") for c, label in
                  (("s", "sigma"), ("s_c", "sigma^c"), ("s_l", "sigma^l"), ("s_r", "sigma^r"))]
-        axes += [dict(x="t", ylabel="stress / steady total", title=key, lines=lines),
-                 dict(x="rev", ylabel="stress / steady total", lines=lines),
-                 dict(x="rev", ylabel="<h> / d", lines=[(key, "h", None, "<h>", "-")],
+        axes += [dict(x="t", ylabel="stress / steady total", title=key, letter=letter,
+                      lines=lines),
+                 dict(x="rev", ylabel="stress / steady total", letter=f"{letter} right inset",
+                      lines=lines),
+                 dict(x="rev", ylabel="<h> / d", letter=f"{letter} middle inset",
+                      lines=[(key, "h", None, "<h>", "-")],
                       twin=[(key, "Zhmin", None, "Z_hmin", "-")], twin_ylabel="Z_hmin")]
     return [("fig3_stabilised.png", axes),
-            ("figA2b_pdf_h.png", [dict(kind="pdf", src=key, title=key) for key in keys])]
+            ("figA2b_pdf_h.png", [dict(kind="pdf", src=key, title=key, letter="(b)")
+                                  for key in keys])]
 
 
 def sweep_panels(figure, keys):
@@ -77,9 +85,13 @@ def sweep_panels(figure, keys):
     lines = [("each", spec["column"], norm, "{name}", "-")]
     scale = "own" if spec["norm"] == "own" else "the base case's"
     ylabel = f"{dict(s='sigma', s_l='sigma^l')[spec['column']]} / {scale} steady sigma"
+    # the paper draws 2(a) against log strain, 2(b) and 2(c) against gdot t; the other
+    # axis is the primed panel
+    letter = f"({figure[1:]})"
+    first, second = (f"{letter}'", letter) if spec["xlog"] else (letter, f"{letter}'")
     return [(f"fig{figure}_{spec['name']}.png",
-             [dict(x="t", ylabel=ylabel, title=spec["title"], lines=lines),
-              dict(x="rev", ylabel=ylabel, lines=lines)])]
+             [dict(x="t", ylabel=ylabel, title=spec["title"], letter=first, lines=lines),
+              dict(x="rev", ylabel=ylabel, letter=second, lines=lines)])]
 
 
 # One colour per column in every panel (a contribution's sigma and P share theirs,
@@ -98,6 +110,11 @@ VARIANT_STYLES = ["-", ":", "-.", (0, (5, 1)), (0, (1, 3))]
 # columns that are not a number where a count column is zero: the mechanical fabric
 # A_c,12 of no contacts (compute lubcontact/micro writes 0 there)
 MASKED = {"Ac_xy": "Zc"}
+
+
+def letters():
+    """(a), (b), ... (z)."""
+    return [f"({chr(ord('a') + k)})" for k in range(26)]
 
 
 def masked_column(table, column):
@@ -206,7 +223,7 @@ def make_figure(axes_specs, sources, order):
     ncol = min(len(axes_specs), 3)
     nrow = (len(axes_specs) + ncol - 1) // ncol
     fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
-    for ax, spec in zip(axs.flat, axes_specs):
+    for ax, spec, letter in zip(axs.flat, axes_specs, letters()):
         if spec.get("kind") == "pdf":
             plot_pdf(ax, spec, sources)
         else:
@@ -223,6 +240,7 @@ def make_figure(axes_specs, sources, order):
                 tw.set_ylabel(spec.get("twin_ylabel", ""))
                 tw.legend(loc="upper right", fontsize=7)
         ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
+        ax.set_title(spec.get("letter", letter), loc="left", fontsize=10, fontweight="bold")
         if spec.get("title"):
             ax.set_title(spec["title"], fontsize=9)
     for ax in list(axs.flat)[len(axes_specs):]:

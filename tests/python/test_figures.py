@@ -108,6 +108,23 @@ def test_ac12_ensemble_counts_only_realisations_with_contacts():
     assert np.all(np.isfinite(mean[a["phase"] != 2]))
 
 
+def test_pdf_axes_are_log_scaled():
+    src = sources()
+    for axes in ([dict(kind="pdf", src="base")], [dict(kind="pdf", src="a", title="a")]):
+        fig = drawn(axes, src, ["a", "b"])
+        ax = fig.axes[0]
+        # log density; h on a symmetric log axis that keeps the contacts (h < 0)
+        assert ax.get_xscale() == "symlog" and ax.get_yscale() == "log"
+        lines = data_lines(fig)
+        assert [ln.get_label() for _, ln in lines] == ["steady", "rest", "reversed"]
+        for _, ln in lines:
+            assert np.min(ln.get_xdata()) < 0 < np.max(ln.get_xdata())
+            y = np.asarray(ln.get_ydata(), dtype=float)
+            assert np.isnan(y[0]) and np.all(y[1:] > 0)      # the empty bin is a gap
+            assert 0 < ax.get_ylim()[0] <= np.nanmin(y)        # no band sets the range
+        plt.close(fig)
+
+
 def test_every_panel_carries_a_letter():
     for name, axes, src, order in all_panels():
         fig = drawn(axes, src, order)

@@ -18,7 +18,8 @@ other columns keeps its column's colour and takes a line style per source
 (the last of the order, the base case, solid).  A source's realisations
 (runs: their tables) give each line a band of mean ± standard error when
 there are two or more.  A_c,12 is not a number where there is no contact
-(MASKED: drawn as a gap).
+(MASKED: drawn as a gap).  PDF(h) is drawn on log axes (log density, and a
+symmetric log h that keeps the contacts, h < 0).
 """
 
 import os
@@ -110,6 +111,9 @@ VARIANT_STYLES = ["-", ":", "-.", (0, (5, 1)), (0, (1, 3))]
 # columns that are not a number where a count column is zero: the mechanical fabric
 # A_c,12 of no contacts (compute lubcontact/micro writes 0 there)
 MASKED = {"Ac_xy": "Zc"}
+# the PDF(h) snapshots in one colour each
+MOMENT_COLOURS = {"steady": "tab:blue", "rest": "tab:orange", "reversed": "tab:green"}
+PDF_LINEAR = 1e-3    # the PDF(h) axis is linear within this of h = 0 (the bin width)
 
 
 def letters():
@@ -203,14 +207,27 @@ def plot_lines(ax, spec, line, sources, order):
 
 
 def plot_pdf(ax, spec, sources):
-    """The PDF(h) snapshots of a source, with their SE bands where there are some."""
+    """The PDF(h) snapshots of a source on log axes: log density, and h / d on a
+    symmetric log axis, linear within PDF_LINEAR of 0 (the contacts, h <= 0, left of the
+    line at 0) and logarithmic beyond, where the gaps span decades."""
+    lowest = np.inf
     for moment, curve in sources[spec["src"]].get("pdf", {}).items():
         centres, pdf = np.asarray(curve[0], dtype=float), np.asarray(curve[1], dtype=float)
-        line, = ax.plot(centres, pdf, label=moment)
-        if len(curve) > 2 and curve[2] is not None:
-            se = np.asarray(curve[2], dtype=float)
-            ax.fill_between(centres, pdf - se, pdf + se, color=line.get_color(), alpha=0.2, lw=0)
-    ax.set_xlabel("h / d")
+        se = curve[2] if len(curve) > 2 else None
+        y = np.where(pdf > 0, pdf, np.nan)                # empty bins: gaps, not log(0)
+        lowest = min(lowest, np.nanmin(y, initial=np.inf))
+        line, = ax.plot(centres, y, marker=".", ms=3, lw=1, color=MOMENT_COLOURS.get(moment),
+                        label=moment)
+        if se is not None:
+            se = np.asarray(se, dtype=float)
+            lo = np.where(pdf - se > 0, pdf - se, np.nan)
+            ax.fill_between(centres, lo, y + se, color=line.get_color(), alpha=0.2, lw=0)
+    ax.set_xscale("symlog", linthresh=PDF_LINEAR, linscale=0.5)
+    ax.set_yscale("log")
+    if np.isfinite(lowest):      # the curves, not a band's lower edge near 0, set the range
+        ax.set_ylim(bottom=lowest / 2)
+    ax.axvline(0, color="k", lw=0.5)
+    ax.set_xlabel(f"h / d (linear within {PDF_LINEAR:g}, contacts h < 0 left of 0)")
     ax.set_ylabel("PDF(h)")
 
 

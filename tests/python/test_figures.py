@@ -202,3 +202,18 @@ def test_se_band_is_mean_plus_minus_standard_error():
     rev = a["phase"] == 3
     np.testing.assert_allclose(ys, (a["Zc"][rev] + b["Zc"][rev]) / 2)
     np.testing.assert_allclose(se, np.abs(a["Zc"][rev] - b["Zc"][rev]) / 2)
+
+
+def test_legends_are_off_the_curves():
+    drawn_here = ("fig1a_stress.png", "figA1_Z_Ac.png", "fig3_stabilised.png", "fig2a_hmin.png")
+    for name, axes, src, order in [p for p in all_panels() if p[0] in drawn_here]:
+        fig = drawn(axes, src, order, render=True)
+        renderer = fig.canvas.get_renderer()
+        for ax in fig.axes:
+            legend = ax.get_legend()
+            if legend is None:
+                continue
+            box = legend.get_window_extent(renderer)
+            # below the plotting area, where no curve is
+            assert box.y1 <= ax.get_window_extent(renderer).y0, name
+        plt.close(fig)

@@ -19,7 +19,8 @@ other columns keeps its column's colour and takes a line style per source
 (runs: their tables) give each line a band of mean ± standard error when
 there are two or more.  A_c,12 is not a number where there is no contact
 (MASKED: drawn as a gap).  PDF(h) is drawn on log axes (log density, and a
-symmetric log h that keeps the contacts, h < 0).
+symmetric log h that keeps the contacts, h < 0); the legends are put below
+the axes, off the curves.
 """
 
 import os
@@ -231,6 +232,13 @@ def plot_pdf(ax, spec, sources):
     ax.set_ylabel("PDF(h)")
 
 
+def legend_below(ax, handles, labels):
+    """One legend for an axes and its twin, below the axes (off the curves)."""
+    if handles:
+        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+                  ncol=min(4, len(handles)), fontsize=7, frameon=False)
+
+
 def make_figure(axes_specs, sources, order):
     """The matplotlib figure of one panel (its axes specs); the caller closes it."""
     import matplotlib
@@ -239,8 +247,10 @@ def make_figure(axes_specs, sources, order):
 
     ncol = min(len(axes_specs), 3)
     nrow = (len(axes_specs) + ncol - 1) // ncol
-    fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4 * nrow), squeeze=False)
+    fig, axs = plt.subplots(nrow, ncol, figsize=(5 * ncol, 4.3 * nrow), squeeze=False,
+                            layout="constrained")
     for ax, spec, letter in zip(axs.flat, axes_specs, letters()):
+        handles, labels = [], []
         if spec.get("kind") == "pdf":
             plot_pdf(ax, spec, sources)
         else:
@@ -255,14 +265,14 @@ def make_figure(axes_specs, sources, order):
                 for line in spec["twin"]:
                     plot_lines(tw, spec, line, sources, order)
                 tw.set_ylabel(spec.get("twin_ylabel", ""))
-                tw.legend(loc="upper right", fontsize=7)
-        ax.legend(loc="upper left" if spec.get("twin") else "best", fontsize=7)
+                handles, labels = tw.get_legend_handles_labels()
+        h, lab = ax.get_legend_handles_labels()
+        legend_below(ax, h + handles, lab + labels)
         ax.set_title(spec.get("letter", letter), loc="left", fontsize=10, fontweight="bold")
         if spec.get("title"):
             ax.set_title(spec["title"], fontsize=9)
     for ax in list(axs.flat)[len(axes_specs):]:
         ax.set_visible(False)
-    fig.tight_layout()
     return fig
 
 

@@ -217,3 +217,15 @@ def test_legends_are_off_the_curves():
             # below the plotting area, where no curve is
             assert box.y1 <= ax.get_window_extent(renderer).y0, name
         plt.close(fig)
+
+
+def test_snapshot_colour_key_is_the_decks_colour_map(tmp_path):
+    lo, hi, nodes = figures.snapshot_colours(os.path.join(EXAMPLES, "reversal", "snapshot.lmp"))
+    assert (lo, hi) == (0.0, 6.0)
+    assert nodes == [(0.0, "blue"), (2.0, "green"), (4.0, "orange"), (6.0, "red")]
+    assert figures.snapshots(str(tmp_path)) == []
+    (tmp_path / "snapshot_rest.png").write_bytes(b"\x89PNG\r\n\x1a\n")
+    found = figures.snapshots(str(tmp_path))
+    assert [os.path.basename(p) for p, _ in found] == ["snapshot_rest.png", "snapshot_key.png"]
+    assert found[-1][1] == figures.SNAPSHOT_KEY
+    assert open(found[-1][0], "rb").read(8) == b"\x89PNG\r\n\x1a\n"

@@ -314,9 +314,53 @@ def case_pdfs(case_dir, seeds):
 # the dump-image snapshots of realisation 1 (in.reversal's image_prefix)
 SNAPSHOT_MOMENTS = (("steady", "steady state (end of the pre-shear)"), ("rest", "end of the rest"),
                     ("reversed", "just after reversal (strain 1e-2)"))
+SNAPSHOT_DECK = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "examples",
+                             "reversal", "snapshot.lmp")
+SNAPSHOT_KEY = "colour key of the snapshots: touching neighbours per sphere"
+
+
+def snapshot_colours(deck=SNAPSHOT_DECK):
+    """(lo, hi, [(value, colour name)]) of the colour map the snapshots are drawn with:
+    the amap of the deck's write_dump image (continuous, min and max as lo and hi)."""
+    with open(deck) as f:
+        words = f.read().split("amap", 1)[1].split()
+    lo, hi, style, n = float(words[0]), float(words[1]), words[2], int(words[4])
+    if not style.startswith("c"):
+        raise ValueError(f"{deck}: amap style {style}; the key draws continuous maps only")
+    nodes = []
+    for k in range(n):
+        value, colour = words[5 + 2 * k], words[6 + 2 * k].strip('"')
+        nodes.append((lo if value == "min" else hi if value == "max" else float(value), colour))
+    return lo, hi, nodes
+
+
+def snapshot_key(path, deck=SNAPSHOT_DECK):
+    """Draw the snapshots' colour key (a colour bar of the deck's amap) into path."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LinearSegmentedColormap, Normalize
+
+    lo, hi, nodes = snapshot_colours(deck)
+    cmap = LinearSegmentedColormap.from_list(
+        "snapshot", [((v - lo) / (hi - lo), c) for v, c in nodes])
+    fig, ax = plt.subplots(figsize=(4.5, 0.9), layout="constrained")
+    bar = fig.colorbar(matplotlib.cm.ScalarMappable(Normalize(lo, hi), cmap), cax=ax,
+                       orientation="horizontal")
+    ticks = np.arange(np.ceil(lo), np.floor(hi) + 1)
+    bar.set_ticks(ticks, labels=[f"{t:g}" + (" or more" if t == hi else "") for t in ticks])
+    bar.set_label("touching neighbours per sphere (compute contact/atom)", fontsize=8)
+    ax.tick_params(labelsize=8)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
 
 
 def snapshots(outdir, prefix="snapshot"):
-    """[(path, moment)] of the snapshots that exist in outdir."""
+    """[(path, moment)] of the snapshots that exist in outdir, and when there are any,
+    their colour key (drawn as outdir/<prefix>_key.png, SNAPSHOT_KEY) last."""
     paths = [(os.path.join(outdir, f"{prefix}_{m}.png"), label) for m, label in SNAPSHOT_MOMENTS]
-    return [(path, label) for path, label in paths if os.path.exists(path)]
+    found = [(path, label) for path, label in paths if os.path.exists(path)]
+    if found:
+        found.append((snapshot_key(os.path.join(outdir, f"{prefix}_key.png")), SNAPSHOT_KEY))
+    return found

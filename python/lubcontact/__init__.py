@@ -13,14 +13,17 @@ environment variable, the build folder named by LUBCONTACT_BUILD_DIR, the
 repository's own build/ folder, and the system library path;
 ``launcher_path()``, the build's ``lmp_lubcontact``, through the same build
 folders and then PATH.
+
+Only ``lammps()`` needs LAMMPS's Python module (it imports it): the analysis
+(``lubcontact.analysis``, ``lubcontact.compare``, ``lubcontact.drag_check``)
+and the driver ``lubcontact.reversal``, which runs ``lmp_lubcontact``, work
+without it.
 """
 
 import ctypes
 import ctypes.util
 import os
 import shutil
-
-import lammps as _lammps_module
 
 __all__ = ["lammps", "launcher_path", "library_path", "styles"]
 
@@ -85,8 +88,9 @@ def lammps(name="", cmdargs=None, ptr=None, comm=None):
     """A ``lammps.lammps`` instance with the LubContact styles registered.
 
     Arguments are those of ``lammps.lammps``."""
+    import lammps as lammps_module    # here: nothing else of the package needs it
     # a copy: lammps.lammps inserts the program name into the list it is given
     cmdargs = list(cmdargs) if cmdargs is not None else None
-    lmp = _lammps_module.lammps(name=name, cmdargs=cmdargs, ptr=ptr, comm=comm)
+    lmp = lammps_module.lammps(name=name, cmdargs=cmdargs, ptr=ptr, comm=comm)
     _load().lubcontact_register(lmp.lmp)
     return lmp

@@ -30,9 +30,18 @@ def average_tables(tables):
                 not np.array_equal(t["phase"], tables[0]["phase"]):
             raise ValueError("realisations have different output points")
     mean = {n: np.mean([t[n] for t in tables], axis=0) for n in names}
-    sem = {n: (np.std([t[n] for t in tables], axis=0, ddof=1) / np.sqrt(len(tables))
-               if len(tables) > 1 else np.zeros_like(mean[n])) for n in names}
+    sem = {n: standard_error([t[n] for t in tables]) for n in names}
     return mean, sem
+
+
+def standard_error(values, axis=0):
+    """The standard error of the mean of samples along axis: their standard deviation
+    (ddof 1) over sqrt(n); zeros for a single sample."""
+    values = np.asarray(values, dtype=float)
+    n = values.shape[axis]
+    if n < 2:
+        return np.zeros_like(np.take(values, 0, axis=axis))
+    return np.std(values, axis=axis, ddof=1) / np.sqrt(n)
 
 
 def steady_mean(table, column, fraction=0.5):

@@ -77,7 +77,7 @@ def ensemble(tables, strain=None):
             continue
         values = {s: per_seed[s][1][column] for s in seeds}
         stack = np.array([values[s] for s in seeds])
-        se = stack.std(axis=0, ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else 0 * stack[0]
+        se = analysis.standard_error(stack)
         out[column] = (stack.mean(axis=0), se, values)
     return strain, out
 
@@ -98,7 +98,7 @@ def compare(reference, variant):
         common = sorted(set(v_ref) & set(v_var))
         paired = np.array([v_var[s] - v_ref[s] for s in common])
         p_mean = paired.mean(axis=0)
-        p_se = paired.std(axis=0, ddof=1) / np.sqrt(len(common)) if len(common) > 1 else 0 * p_mean
+        p_se = analysis.standard_error(paired)
         k = int(np.argmax(z_ref))
         out[column] = dict(strain=float(strain[k]), reference=float(m_ref[k]),
                            variant=float(m_var[k]), se_ref=float(se_ref[k]),

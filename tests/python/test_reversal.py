@@ -40,6 +40,13 @@ def test_average_tables_mean_and_standard_error():
     np.testing.assert_allclose(sem["s"], np.ones(11))
 
 
+def test_standard_error_of_samples_along_an_axis():
+    np.testing.assert_allclose(analysis.standard_error([[1.0, 2.0], [3.0, 6.0]]),
+                               [1.0, 2.0])            # std (ddof 1) sqrt(2) a, over sqrt(2)
+    assert analysis.standard_error([1.0, 2.0, 3.0, 6.0]) == pytest.approx(np.std([1, 2, 3, 6], ddof=1) / 2)
+    np.testing.assert_array_equal(analysis.standard_error([[4.0, 5.0]]), [0.0, 0.0])   # one sample
+
+
 def test_average_tables_refuses_different_points():
     other = synthetic_table()
     other["strain"] = other["strain"] * 2

@@ -46,11 +46,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
 from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
-from lubcontact.reversal.protocol import shear_rate  # noqa: E402
+from lubcontact.reversal.protocol import parameter_set, shear_rate  # noqa: E402
 
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
 PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)
-ETA = 0.1
+SET = parameter_set("base")    # eta, h_min and mu_p of every run
 BASE = dict(dt=1e-3, St=0.1, kn=2e4, hmax=0.05, level="full", ramp=False)
 
 
@@ -99,7 +99,7 @@ def run_protocol(s, N, seed, workdir):
     kt = 2.0 / 7.0 * s["kn"]
     with open(params, "w") as f:
         f.write("# eta h_min h_max k_n k_t mu_p k_rep (bench/accuracy.py)\n"
-                f"bench {ETA} 0.001 {s['hmax']} {s['kn']} {kt} 0.2 0.0\n")
+                f"bench {SET['eta']} {SET['h_min']} {s['hmax']} {s['kn']} {kt} {SET['mu_p']} 0.0\n")
     # the deck's pair_style line, with the sweep's lubrication level
     with open(os.path.join(DECK_DIR, "in.reversal")) as f:
         deck = f.read()

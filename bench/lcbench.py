@@ -108,7 +108,9 @@ def memory_mbytes(output):
 
 def model_lines(name):
     """The commands that set up one of the compared pair models (after read_data)."""
-    eta, hmin, hmax, kn, kt, mu = 0.1, 0.001, 0.05, 20000.0, 5714.285714, 0.2   # set 'base'
+    from lubcontact.reversal.protocol import parameter_set
+    base = parameter_set("base", PARAMS)
+    eta, hmin, hmax, kn, kt, mu = (base[k] for k in ("eta", "h_min", "h_max", "k_n", "k_t", "mu_p"))
     d_small, d_large = 2.4 / 2.8, 1.2        # the diameters of examples/packing/in.packing
     if name == "lubcontact":
         return [f"pair_style lubcontact", f"pair_coeff * * {PARAMS} base"]

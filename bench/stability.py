@@ -24,8 +24,10 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
+from lubcontact.reversal.protocol import parameter_set  # noqa: E402  (lcbench put python/ on the path)
 
-ETA, HMAX, MU = 0.1, 0.05, 0.2
+SET = parameter_set("base")
+ETA, HMAX, MU = SET["eta"], SET["h_max"], SET["mu_p"]
 
 
 def prepare_state(N, path):

@@ -18,6 +18,17 @@ def test_stokes_number_of_the_decks_units_and_its_inverse():
         assert protocol.stokes_number(protocol.shear_rate(st)) == pytest.approx(st, rel=1e-15)
 
 
+def test_parameter_sets_are_read_from_the_parameter_file(tmp_path):
+    base = protocol.parameter_set("base")
+    assert base == dict(eta=0.1, h_min=0.001, h_max=0.05, k_n=20000.0, k_t=5714.285714,
+                        mu_p=0.2, k_rep=0.0)
+    assert protocol.parameter_sets()["rep_1e-6"]["k_rep"] == 1e-6
+    assert protocol.ETA_F == base["eta"]
+    path = tmp_path / "p.lubcontact"
+    path.write_text("# name eta ...\nthick 0.3 0.001 0.05 2e4 5e3 0.2 0  # a comment\n")
+    assert protocol.parameter_set("thick", str(path))["eta"] == 0.3
+
+
 def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
     exe = tmp_path / "lmp_lubcontact"
     exe.write_text("")

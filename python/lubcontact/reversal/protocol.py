@@ -2,13 +2,38 @@
 Stokes number of a shear rate, and the steps of one realisation of in.reversal
 as the deck rounds them."""
 
+import os
+
+# The parameter sets of pair lubcontact (the package data's copy of
+# potentials/ness_sun.lubcontact), one a line: name, then PARAMETERS.
+PARAMETER_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "potentials",
+                              "ness_sun.lubcontact")
+PARAMETERS = ("eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep")
+
+
+def parameter_sets(path=PARAMETER_FILE):
+    """{set name: {parameter: value}} of a parameter file (pair_coeff * * FILE NAME)."""
+    sets = {}
+    with open(path) as f:
+        for line in f:
+            words = line.split("#")[0].split()
+            if words:
+                sets[words[0]] = dict(zip(PARAMETERS, (float(w) for w in words[1:])))
+    return sets
+
+
+def parameter_set(name="base", path=PARAMETER_FILE):
+    """{parameter: value} of one set of the parameter file."""
+    return parameter_sets(path)[name]
+
+
 # The units of the decks: lengths in d (examples/packing/in.packing), mass
-# density 1, eta_f 0.1 in every parameter set of potentials/ness_sun.lubcontact.
-DENSITY, DIAMETER, ETA_F = 1.0, 1.0, 0.1
+# density 1; the fluid viscosity eta_f of set base (that of every set).
+DENSITY, DIAMETER, ETA_F = 1.0, 1.0, parameter_set("base")["eta"]
 
 
 def stokes_number(rate, density=DENSITY, diameter=DIAMETER, viscosity=ETA_F):
-    """St = rho gdot d^2 / eta_f (physics-notes section 6) of the shear rate gdot;
+    """St = rho gdot d^2 / eta_f (docs/physics.rst) of the shear rate gdot;
     10 gdot in the decks' units."""
     return rate * (density * diameter ** 2 / viscosity)
 

@@ -46,6 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
 from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
+from lubcontact.reversal.measure import measurements  # noqa: E402
 from lubcontact.reversal.protocol import parameter_set, shear_rate  # noqa: E402
 
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
@@ -131,23 +132,16 @@ def run_protocol(s, N, seed, workdir):
 
 
 def metrics(table, gdot):
-    s_steady = analysis.steady_mean(table, "s")
-    rev = analysis.reversed_phase(table)
-    strain = rev["strain"]
-    plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
-    min_strain, min_value = analysis.minimum(strain, rev["s"], lo=1e-4, hi=1.0)
-    return dict(eta_r=s_steady / (ETA * gdot),
-                contact_share=analysis.steady_mean(table, "s_c") / s_steady,
-                Zc=analysis.steady_mean(table, "Zc"),
-                early_l=analysis.value_at(strain, rev["s_l"], EARLY) / s_steady,
-                plateau_l=float(np.mean(rev["s_l"][plateau])) / s_steady,
-                min_s=min_value / s_steady, min_s_strain=min_strain)
+    """A run's metrics, from the driver's measurement of a realisation; sigma^l over
+    the steady sigma (not sigma^l), the minimum of sigma from strain 1e-3 on."""
+    m = measurements(table, rate=gdot)
+    return dict(eta_r=m["eta_r"], contact_share=m["contact_share"], Zc=m["Zc_steady"],
+                early_l=m["s_l_at_1e-4"] / m["s_bar"], plateau_l=m["s_l_plateau"] / m["s_bar"],
+                min_s=m["s_min_share"], min_s_strain=m["s_min_strain"])
 
 
 STEADY = ("eta_r", "contact_share", "Zc")
 TRANSIENT = ("early_l", "plateau_l", "min_s", "min_s_strain")
-EARLY = 1e-4              # strain after reversal of early_l
-PLATEAU = (3e-4, 1e-2)    # strains after reversal over which plateau_l is averaged
 
 
 def relative_error(metric, value, reference):

@@ -22,12 +22,10 @@ import sys
 
 import numpy as np
 
-from . import analysis, reversal
-from .reversal.protocol import ETA_F, stokes_number
+from . import reversal
+from .reversal.measure import estimate, measurements
+from .reversal.protocol import stokes_number
 from . import compare as ensembles
-
-PLATEAU = (3e-4, 1e-2)      # strains after reversal over which sigma^l / steady is averaged
-MINIMUM_FROM = 1e-3         # the stress minimum is sought from this strain after reversal on
 
 
 def setting_key(N, rate, dt):
@@ -35,17 +33,11 @@ def setting_key(N, rate, dt):
 
 
 def realisation_summary(table, rate):
-    """The compared quantities of one realisation."""
-    steady_s = analysis.steady_mean(table, "s")
-    steady_l = analysis.steady_mean(table, "s_l")
-    rev = analysis.reversed_phase(table)
-    strain = rev["strain"]
-    window = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
-    min_strain, min_value = analysis.minimum(strain, rev["s"] / steady_s, lo=MINIMUM_FROM)
-    return dict(eta_r=steady_s / (ETA_F * rate),
-                contact_share=analysis.steady_mean(table, "s_c") / steady_s,
-                plateau=float(np.mean(rev["s_l"][window] / steady_l)),
-                sigma_min=min_value, sigma_min_strain=min_strain)
+    """The compared quantities of one realisation (measure.measurements())."""
+    m = measurements(table, rate=rate)
+    return dict(eta_r=m["eta_r"], contact_share=m["contact_share"],
+                plateau=m["s_l_plateau_ratio"], sigma_min=m["s_min_share"],
+                sigma_min_strain=m["s_min_strain"])
 
 
 QUANTITIES = [("eta_r", "steady relative viscosity sigma/(eta_f gdot)"),
@@ -55,17 +47,12 @@ QUANTITIES = [("eta_r", "steady relative viscosity sigma/(eta_f gdot)"),
               ("sigma_min_strain", "strain of that minimum")]
 
 
-def mean_and_error(values):
-    values = np.asarray(values, dtype=float)
-    return float(values.mean()), float(values.std(ddof=1) / np.sqrt(len(values)))
-
-
 def compare(without, with_drag):
     """{quantity: (mean0, se0, mean1, se1, difference, its se)} over realisations."""
     out = {}
     for q, _ in QUANTITIES:
-        m0, e0 = mean_and_error([s[q] for s in without])
-        m1, e1 = mean_and_error([s[q] for s in with_drag])
+        m0, e0, _, _ = estimate([s[q] for s in without])
+        m1, e1, _, _ = estimate([s[q] for s in with_drag])
         out[q] = (m0, e0, m1, e1, m1 - m0, float(np.hypot(e0, e1)))
     return out
 

@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from lubcontact.reversal import convergence, report
+from lubcontact.reversal import convergence, measure
 from test_reversal import synthetic_reversal
 
 
@@ -49,7 +49,7 @@ def test_convergence_table_and_figure(tmp_path, capsys):
 
 
 def test_differences_and_the_largest_st_within_tolerance():
-    est = report.Estimate
+    est = measure.Estimate
     limit = {"x": est(1.0, 0.01, 4), "g": est(-2.0, 0.05, 4, log=True)}
     cases = {0.01: {"x": est(1.10, 0.02, 4), "g": est(-1.9, 0.05, 4, log=True)},
              0.005: {"x": est(1.04, 0.02, 4), "g": est(-1.99, 0.05, 4, log=True)}}

@@ -5,27 +5,31 @@ import numpy as np
 import pytest
 
 from lubcontact import drag_check
+from lubcontact.reversal.protocol import ETA_F
 
 
 def synthetic(steady_s, plateau, dip):
     """A reversal table: steady stress steady_s (a tenth of it lubrication, half
-    contact) in the pre-shear, sigma^l at plateau x steady over 3e-4..1e-2 after
-    reversal, and a total-stress minimum of dip x steady at strain 0.2."""
+    contact) in the pre-shear, none in the rest, sigma^l at plateau x steady over
+    3e-4..1e-2 after reversal, and a total-stress minimum of dip x steady at strain 0.2."""
     pre = np.linspace(0.1, 1.5, 20)
+    rest = np.zeros(3)
     post = np.logspace(-5, 0, 31)
-    phase = np.r_[np.ones(len(pre)), 3 * np.ones(len(post))]
+    phase = np.r_[np.ones(len(pre)), 2 * np.ones(len(rest)), 3 * np.ones(len(post))]
     window = (post >= 3e-4) & (post <= 1e-2)
     s_post = steady_s * (1 - (1 - dip) * np.exp(-((np.log10(post) - np.log10(0.2)) / 0.3) ** 2))
-    return {"phase": phase, "strain": np.r_[pre, post],
-            "s": np.r_[steady_s * np.ones(len(pre)), s_post],
-            "s_l": np.r_[0.1 * steady_s * np.ones(len(pre)),
+    ones = np.ones(len(phase))      # the deck's other columns, which the measurement reads
+    others = {c: ones for c in ("s_lo", "s_lc", "s_r", "P", "P_l", "P_c", "Zc", "Zhmin", "A_xy", "h")}
+    return {**others, "phase": phase, "strain": np.r_[pre, 0.1 * (1 + np.arange(3)), post],
+            "s": np.r_[steady_s * np.ones(len(pre)), rest, s_post],
+            "s_l": np.r_[0.1 * steady_s * np.ones(len(pre)), rest,
                          np.where(window, plateau, 1.0) * 0.1 * steady_s],
-            "s_c": np.r_[0.5 * steady_s * np.ones(len(pre)), 0.5 * s_post]}
+            "s_c": np.r_[0.5 * steady_s * np.ones(len(pre)), rest, 0.5 * s_post]}
 
 
 def test_realisation_summary_reads_the_compared_quantities():
     rate = 0.003
-    summary = drag_check.realisation_summary(synthetic(3.0 * drag_check.ETA_F * rate, 2.5, 0.3), rate)
+    summary = drag_check.realisation_summary(synthetic(3.0 * ETA_F * rate, 2.5, 0.3), rate)
     assert summary["eta_r"] == pytest.approx(3.0)
     assert summary["contact_share"] == pytest.approx(0.5)
     assert summary["plateau"] == pytest.approx(2.5)

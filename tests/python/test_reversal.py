@@ -128,7 +128,7 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
 
 def test_estimates_are_mean_and_standard_error_over_realisations():
     tables = [synthetic_reversal(c)[0] for c in (0.5, 0.55, 0.65, 0.7)]
-    est = reversal.report.estimates(tables)
+    est = reversal.measure.estimates(tables)
     assert est["contact_share"].mean == pytest.approx(0.6)
     assert est["contact_share"].se == pytest.approx(np.std([0.5, 0.55, 0.65, 0.7], ddof=1) / 2)
     assert est["contact_share"].n == 4 and not est["contact_share"].log
@@ -139,18 +139,18 @@ def test_estimates_are_mean_and_standard_error_over_realisations():
 
 
 def test_shown_needs_the_papers_value_within_two_standard_errors_and_its_precision(monkeypatch):
-    report = reversal.report
+    criteria = reversal.criteria
     contacts = (0.5, 0.55, 0.65, 0.7)                 # mean 0.6, SE 0.0456
     tables = [synthetic_reversal(c)[0] for c in contacts]
     mean, _ = analysis.average_tables(tables)
     se = np.std(contacts, ddof=1) / 2
-    criterion = report.CRITERIA["steady_contact"]
+    criterion = criteria.CRITERIA["steady_contact"]
 
     def row(paper_value, precision):
-        paper = report.Paper(paper_value, precision)
-        monkeypatch.setitem(report.CRITERIA, "steady_contact",
+        paper = criteria.Paper(paper_value, precision)
+        monkeypatch.setitem(criteria.CRITERIA, "steady_contact",
                             criterion._replace(paper=dict(contact_share=paper)))
-        rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+        rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
         return next(r for r in rows if r[0] == criterion.shape)
 
     # a paper value 1 SE off the measured mean is inside 2 SE, 3 SE off is not, when the
@@ -162,21 +162,21 @@ def test_shown_needs_the_papers_value_within_two_standard_errors_and_its_precisi
     shape, measured, paper, _ = row(0.65, 0.01)
     assert measured == f"0.6 ± {se:.2g}" and paper == "0.65 ± 0.01"
     # with the table's own reading (0.6 ± 0.1) the synthetic ensemble shows it
-    monkeypatch.setitem(report.CRITERIA, "steady_contact", criterion)
-    rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+    monkeypatch.setitem(criteria.CRITERIA, "steady_contact", criterion)
+    rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
     assert dict((r[0], r[-1]) for r in rows)[criterion.shape]
 
 
 def test_figure1_shapes_with_realisations_at_two_rates():
     tables = [synthetic_reversal(c)[0] for c in (0.55, 0.65)]
     mean, _ = analysis.average_tables(tables)
-    rows = reversal.report.figure1_shapes({0.0005: mean, 0.001: mean}, None,
+    rows = reversal.criteria.figure1_shapes({0.0005: mean, 0.001: mean}, None,
                                           {0.0005: tables, 0.001: tables})
     names = ["steady_contact", "steady_Zc", "steady_P", "steady_open_close", "rest_Zc",
              "rest_fabric", "reversal_resumes", "reversal_surge", "reversal_Zhmin",
              "reversal_P_l", "reversal_A_sign", "reversal_recovers", "reversal_minimum",
              "rate_collapse"]
-    assert [r[0] for r in rows] == [reversal.report.CRITERIA[n].shape for n in names]
+    assert [r[0] for r in rows] == [reversal.CRITERIA[n].shape for n in names]
     shown_by = {n: r[-1] for n, r in zip(names, rows)}
     # the synthetic shapes sit at the paper's values (Z_c 1.5, sigma^l at 1e-4 steady, a
     # surge of 1.75 x at 1e-3, Z_hmin's minimum at 1e-2)
@@ -184,6 +184,25 @@ def test_figure1_shapes_with_realisations_at_two_rates():
                                      "reversal_surge", "reversal_Zhmin", "rate_collapse"))
     assert all(" ± " in r[1] for r in rows)
     assert rows[-1][1].startswith("max difference 0.00 ± 0")
+
+
+def test_a_criterion_is_one_entry(monkeypatch):
+    tables = [synthetic_reversal(c)[0] for c in (0.55, 0.65)]
+    mean, _ = analysis.average_tables(tables)
+    criteria = reversal.criteria
+    monkeypatch.setitem(criteria.CRITERIA, "steady_repulsion", criteria.Criterion(
+        "1", "steady: sigma^r below sigma^c", "7 Steady state: (a test's)",
+        lambda c, x: (f"{x.m['rep_ratio']:.2f}", x.m["rep_ratio"] < c.limits["below"]),
+        dict(below=1.0)))
+    # a sweep's criterion whose cases are missing is left out
+    monkeypatch.setitem(criteria.CRITERIA, "mu_none", criteria.Criterion(
+        "2b", "never", "7 mu_p", lambda c, sw: None))
+    rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
+    assert rows[-1] == ("steady: sigma^r below sigma^c", "0.50", "", True)
+    ms = {k: dict(s_l_peak_strain=1e-3, s_l_peak=1.0, s_l_steady=1.0, s_bar=b, **{"s_l_at_1e-3": 1.0})
+          for k, b in (("0", 1.0), ("1", 2.0))}
+    assert [r[0] for r in criteria.sweep_shapes("2b", ms)] == \
+        [criteria.CRITERIA[n].shape for n in ("mu_small_strain", "mu_large_strain")]
 
 
 def test_peak_of_a_column_the_run_could_not_measure_is_nan():
@@ -420,7 +439,7 @@ def test_sweep_shapes_fig3_tolerance_from_the_realisations():
     # its standard error brings 2.0 within 2 SE + 0.25
     ms = shape_measurements(**{"full rest": (1e-3, 1.0, 1, 1, 1, 0.06, 0.08),
                                "rest 0.01": (1e-3, 2.6, 1, 1, 1, 0.06, 0.06)})
-    Estimate = reversal.report.Estimate
+    Estimate = reversal.Estimate
 
     def est(se):
         return {"rest 0.01": {"s_l_peak_ratio": Estimate(2.6, se, 4)},
@@ -436,7 +455,7 @@ def test_sweep_shapes_fig3_tolerance_from_the_realisations():
 
 def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
     table = synthetic_table()
-    monkeypatch.setattr(reversal.report, "measurements", lambda mean, settings: dict(
+    monkeypatch.setattr(reversal.measure, "measurements", lambda mean, settings, rate=None: dict(
         s_bar=2.0, contact_share=0.6, rep_ratio=0.25, s_l_steady=1.0, **{"s_l_at_1e-4": 1.1},
         s_l_peak=1.5, s_l_peak_strain=1e-3, Zhmin_min=1.2, Zhmin_min_strain=1e-2, h_steady=0.006,
         h_end_rest=0.008, s_end_share=0.9, **{"s_l_at_1e-3": 1.4}))

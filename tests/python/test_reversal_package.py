@@ -38,17 +38,17 @@ def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
 
 
 def test_every_criterion_cites_the_physics_notes_and_reports_use_its_wording():
-    from lubcontact.reversal import report
-    for name, c in report.CRITERIA.items():
-        assert c.notes.split()[0] in ("4", "7"), name      # physics-notes section
+    from lubcontact.reversal import criteria
+    for name, c in criteria.CRITERIA.items():
+        assert c.notes.split()[0] in ("4", "7"), name      # docs/physics.rst section
         assert c.shape and isinstance(c.limits, dict), name
         for key, paper in c.paper.items():          # a value the paper states, and how precisely
             assert paper.precision > (1 if paper.log else 0), (name, key)
     # a sweep reports its shapes in the table's wording
     ms = {k: dict(s_l_peak_strain=1e-3, s_l_peak=p, s_l_steady=1.0, s_bar=1.0, h_steady=0.06,
                   h_end_rest=h) for k, p, h in (("full rest", 1.0, 0.08), ("rest 0.01", 2.0, 0.06))}
-    assert [shape for shape, *_ in report.sweep_shapes("3", ms)] == \
-        [report.CRITERIA[n].shape for n in ("full_rest_h_grows", "full_rest_no_surge",
+    assert [shape for shape, *_ in criteria.sweep_shapes("3", ms)] == \
+        [criteria.CRITERIA[n].shape for n in ("full_rest_h_grows", "full_rest_no_surge",
                                              "short_rest_surge")]
 
 

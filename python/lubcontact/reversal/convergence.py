@@ -7,8 +7,8 @@ against those of the Stokes limit.
 
 Each DIR holds realisations r<seed>.dat (the driver's gdot_<rate>/ folders). A
 case's label must name its Stokes number (the first number in it). Every
-quantity of QUANTITIES is measured on each realisation by report.measurements()
-and given as mean ± standard error over the realisations (report.estimates();
+quantity of QUANTITIES is measured on each realisation by measure.measurements()
+and given as mean ± standard error over the realisations (measure.estimates();
 strains as geometric means). PREFIX.md tabulates them per case and for the
 limit and, for each quantity, the largest St among the cases at which it is
 within TOLERANCE (5 %) of the limit's value, or 'not within 5%'; a case whose
@@ -30,16 +30,16 @@ import sys
 import numpy as np
 
 from .. import compare
-from . import report
-from .protocol import ETA_F, shear_rate
+from . import measure
+from .protocol import shear_rate
 
-# (key of report.measurements(), label); the first quantity present of eta_r and s_bar is used
+# (key of measure.measurements(), label); the first quantity present of eta_r and s_bar is used
 QUANTITIES = [("contact_share", "steady sigma^c / sigma"), ("Zc_steady", "steady Z_c"),
               ("eta_r", "steady eta / eta_f"), ("s_bar", "steady sigma"),
               ("s_l_ratio_1e-5", "sigma^l(1e-5) / steady sigma^l"),
               ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady sigma^l"),
               ("s_l_plateau_ratio", "mean sigma^l over strain %g..%g / steady sigma^l"
-               % report.PLATEAU),
+               % measure.PLATEAU),
               ("Zhmin_min_strain", "strain of the Z_hmin minimum"),
               ("spin_steady", "steady spin")]
 # the curves drawn: (column of compare.QUANTITIES)
@@ -69,14 +69,9 @@ def rate_of(directory, label=None):
 
 
 def case_estimates(tables, rate=None):
-    """{key: report.Estimate} of the realisations (tables: {seed: table}), with eta_r
+    """{key: measure.Estimate} of the realisations (tables: {seed: table}), with eta_r
     when the rate is known."""
-    est = report.estimates([tables[s] for s in sorted(tables)])
-    if rate:
-        s_bar = est["s_bar"]
-        scale = ETA_F * rate
-        est["eta_r"] = s_bar._replace(mean=s_bar.mean / scale, se=s_bar.se / scale)
-    return est
+    return measure.estimates([tables[s] for s in sorted(tables)], rate=rate)
 
 
 def difference(case, limit):
@@ -106,7 +101,7 @@ def quantities(cases, limit):
 
 def cell(case, limit):
     relative, inside = difference(case, limit)
-    return (f"{report.estimate_text(case)} ({relative:+.1%}"
+    return (f"{measure.estimate_text(case)} ({relative:+.1%}"
             + (", inside 2 SE" if inside else "") + ")")
 
 
@@ -128,7 +123,7 @@ def table(cases, labels, limit, limit_label, counts):
         st = largest_within(key, cases, limit)
         lines.append(f"| {names[key]} | "
                      + " | ".join(cell(cases[s][key], limit[key]) for s in order)
-                     + f" | {report.estimate_text(limit[key])} | "
+                     + f" | {measure.estimate_text(limit[key])} | "
                      + (f"{st:g}" if st is not None else f"not within {TOLERANCE:.0%}") + " |")
     return lines
 

@@ -24,7 +24,8 @@ import numpy as np
 from .. import analysis, compare
 from . import runner
 from .convergence import case_estimates, difference, rate_of
-from .report import CRITERIA, estimate_text, paper_value_text
+from .criteria import CRITERIA, paper_value_text
+from .measure import estimate_text
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -121,8 +122,8 @@ def ensemble_dir(out, variant):
     return os.path.join(top, found[0]) if found else None
 
 
-# The tables' quantities: (key of report.measurements, heading, what the paper
-# says where report.CRITERIA does not give its value), each measured on every
+# The tables' quantities: (key of measure.measurements, heading, what the paper
+# says where criteria.CRITERIA does not give its value), each measured on every
 # realisation.
 STEADY = [("eta_r", "eta / eta_f", "-"), ("contact_share", "sigma^c / sigma", ""),
           ("s_l_share", "sigma^l / sigma", "1 - sigma^c / sigma"), ("Zc_steady", "Z_c", ""),
@@ -146,11 +147,11 @@ REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
             ("Zc_end", "Z_c at the end", "recovers"),
             ("spin_at_1e-2", "spin(1e-2) / flow's", "-")]
 PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
-         if c.shape.startswith(("steady", "reversal"))}
+         if c.figure == "1"}
 
 
 def paper_value(key, said):
-    """The paper's value of a quantity: report.CRITERIA's, else what the row says."""
+    """The paper's value of a quantity: criteria.CRITERIA's, else what the row says."""
     return paper_value_text(PAPER[key]) if key in PAPER else said
 
 

@@ -167,8 +167,9 @@ def labelled(text):
     return label, directory
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def main(argv=None, prog=None):
+    parser = argparse.ArgumentParser(prog=prog or "python3 -m lubcontact.compare",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True, help="PREFIX of PREFIX.md and PREFIX.png")
     parser.add_argument("--reference", type=labelled, required=True, metavar="LABEL=DIR")
     parser.add_argument("--variant", type=labelled, action="append", required=True,

@@ -67,8 +67,9 @@ def report_lines(key, n, comparison):
     return lines + [""]
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def main(argv=None, prog=None):
+    parser = argparse.ArgumentParser(prog=prog or "python3 -m lubcontact.drag_check",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True)
     parser.add_argument("--setting", action="append", default=None, metavar="N,GDOT,DT",
                         help="a setting to compare at (repeatable; default 400,0.003,0.001)")

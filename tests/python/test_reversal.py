@@ -3,6 +3,7 @@
 import os
 import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -480,6 +481,36 @@ def test_cli_help_names_every_figure(capsys):
     out = capsys.readouterr().out
     for word in ("--figure", "2a", "2b", "2c", "--sweep", "hmin", "repulsion", "--cost"):
         assert word in out
+
+
+def test_cli_subcommands_run_the_studies(capsys, tmp_path):
+    from test_convergence import write_ensemble
+    with pytest.raises(SystemExit):
+        reversal.main(["--help"])
+    out = capsys.readouterr().out
+    assert "SUBCOMMAND [its options]" in out.split("\n\n")[0]
+    for name in ("fidelity", "convergence", "compare", "drag-check"):
+        assert f"\n    {name} " in out, name
+        with pytest.raises(SystemExit) as done:
+            reversal.main([name, "--help"])
+        assert done.value.code == 0
+        assert f" {name} [-h]" in capsys.readouterr().out.split("\n")[0], name
+    # a subcommand runs its module: the convergence table of two ensembles
+    a, b = write_ensemble(tmp_path / "a", transient=1.0), write_ensemble(tmp_path / "b")
+    assert reversal.main(["convergence", "--out", str(tmp_path / "conv"), "--case",
+                          f"St 1e-2={a}", "--limit", f"limit={b}"]) == 0
+    assert "Stokes-number convergence" in (tmp_path / "conv.md").read_text()
+    # after the driver's options it is refused, not taken for one
+    with pytest.raises(SystemExit) as done:
+        reversal.main(["--scale", "quick", "compare"])
+    assert done.value.code == 2
+    assert "the subcommand comes first" in capsys.readouterr().err
+    # the modules run on their own as before
+    for module in ("lubcontact.reversal.fidelity", "lubcontact.reversal.convergence",
+                   "lubcontact.compare", "lubcontact.drag_check"):
+        usage = subprocess.run([sys.executable, "-m", module, "--help"], check=True,
+                               capture_output=True, text=True).stdout.split("\n")[0]
+        assert usage.startswith(f"usage: python3 -m {module} "), usage
 
 
 def launcher():

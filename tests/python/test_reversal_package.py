@@ -104,5 +104,6 @@ def test_pip_installs_the_driver_with_its_decks(tmp_path):
                     [str(target / "bin" / "lubcontact-reversal"), "--help"]):
         out = subprocess.run(command, cwd=tmp_path, env=env, check=True, capture_output=True,
                              text=True).stdout
-        for word in ("--figure", "--scale", "--out", "--cost-file"):
+        for word in ("--figure", "--scale", "--out", "--cost-file", "fidelity", "convergence",
+                     "compare", "drag-check"):
             assert word in out, (command, word)

@@ -3,6 +3,7 @@
     /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
                                             [--realisations R] [--jobs J] [--out DIR]
                                             [--override VAR VALUE] [--no-run | --resume] [--cost]
+    /usr/bin/python3 -m lubcontact.reversal fidelity|convergence|compare|drag-check ...
 
 Each realisation is in.reversal (examples/reversal/, shipped with the package)
 run by lmp_lubcontact with its own seed (its own packing); J of them run at
@@ -30,9 +31,15 @@ in DIR (for example after changing the figures, or to add the cost estimate).
 on one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
 with --scale paper it keeps it in --cost-file (default: cost_paper.json in
 DIR's parent folder), and every later Fig. 1 report that finds it there quotes it.
+
+The studies built on the driver's output are its subcommands (SUBCOMMANDS),
+each also a module of its own: fidelity, convergence, compare and drag-check
+(python3 -m lubcontact.reversal fidelity ... is python3 -m
+lubcontact.reversal.fidelity ...).
 """
 
 import argparse
+import importlib
 import json
 import os
 import sys
@@ -142,14 +149,40 @@ def apply_overrides(settings, overrides):
     return extra
 
 
+# name: (module whose main(argv, prog) it runs, what it is)
+SUBCOMMANDS = {
+    "fidelity": ("lubcontact.reversal.fidelity", "the fidelity study of docs/fidelity.md: the "
+                 "driver's runs of every variant of the model, the protocol and the code, and "
+                 "their table"),
+    "convergence": ("lubcontact.reversal.convergence", "the Stokes-number convergence of "
+                    "ensembles (the driver's gdot_<rate>/ folders) against the Stokes limit"),
+    "compare": ("lubcontact.compare", "ensembles after reversal against a reference, point "
+                "by point"),
+    "drag-check": ("lubcontact.drag_check", "the paper's co-moving check: the protocol with "
+                   "and without fix lubcontact/drag"),
+}
+
+
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
     prog = os.path.basename(sys.argv[0])    # the console script, or python3 -m
+    prog = "python3 -m lubcontact.reversal" if prog == "__main__.py" else prog
+    if argv and argv[0] in SUBCOMMANDS:
+        module = importlib.import_module(SUBCOMMANDS[argv[0]][0])
+        return module.main(argv[1:], prog=f"{prog} {argv[0]}")
     parser = argparse.ArgumentParser(
-        prog="python3 -m lubcontact.reversal" if prog == "__main__.py" else prog,
-        description=__doc__.split("\n\n")[0],
+        prog=prog, description=__doc__.split("\n\n")[0],
+        usage="%(prog)s [options]\n       %(prog)s SUBCOMMAND [its options]",
         epilog="Figures: 1 = Fig. 1(a)-(c) and the appendix (Z, A_c, PDF(h)) at two rates; "
                "2a/2b/2c = the h_min, mu_p and repulsion sweeps; 3 = large repulsion, full and "
                "very short rest (and its PDF(h)). Sweeps and Fig. 3 run at the scale's fastest rate.")
+    # for the help only: a subcommand is dispatched above, before these options are read
+    commands = parser.add_subparsers(
+        title="subcommands", dest="subcommand", metavar="SUBCOMMAND",
+        description=f"'{prog} SUBCOMMAND --help' gives its options; without one, the driver "
+                    "runs with the options above")
+    for name, (_, text) in SUBCOMMANDS.items():
+        commands.add_parser(name, help=text, add_help=False)
     parser.add_argument("--scale", choices=sorted(SCALES), default="quick")
     parser.add_argument("--figure", choices=["1"] + sorted(SWEEPS) + ["all"], default=None,
                         help="what to run (default 1)")
@@ -184,6 +217,8 @@ def main(argv=None):
                         help="the paper-scale cost estimate that --cost writes and Fig. 1 "
                              "reports quote (default: cost_paper.json in DIR's parent folder)")
     args = parser.parse_args(argv)
+    if args.subcommand:
+        parser.error(f"the subcommand comes first: {prog} {args.subcommand} ...")
     args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
     settings = dict(SCALES[args.scale])
     if args.realisations:

@@ -157,8 +157,8 @@ def load(label, directory):
     return tables
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python3 -m lubcontact.reversal.convergence",
+def main(argv=None, prog=None):
+    parser = argparse.ArgumentParser(prog=prog or "python3 -m lubcontact.reversal.convergence",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True, help="PREFIX of PREFIX.md and PREFIX.png")
     parser.add_argument("--case", type=compare.labelled, action="append", required=True,

@@ -232,8 +232,8 @@ def report(out):
     return path
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python3 -m lubcontact.reversal.fidelity",
+def main(argv=None, prog=None):
+    parser = argparse.ArgumentParser(prog=prog or "python3 -m lubcontact.reversal.fidelity",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--only", nargs="+", choices=sorted(BY_NAME), default=None,
                         help="run these variants only (default: all)")

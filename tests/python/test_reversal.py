@@ -622,6 +622,28 @@ def test_run_cases_reuse_reads_earlier_output(tmp_path):
     assert reversal.wall_text(12.4) == "Wall time of the runs started by this invocation: 12 s."
 
 
+def test_no_run_refuses_an_unfinished_realisation(tmp_path):
+    out = tmp_path / "out"
+    d = out / "gdot_0.01"
+    d.mkdir(parents=True)
+    for seed, end in ((1, "reversal: done, output in r1.dat\n"), (2, "Step Temp\n100 0.1\n")):
+        (d / f"r{seed}.dat").write_text("# phase strain s\n1 0.5 1.0\n")
+        (d / f"log.r{seed}").write_text("LAMMPS\n" + end)      # r2: cut short, no end line
+    case = dict(key="k", dir=str(d), settings={}, rate=0.01)
+    with pytest.raises(SystemExit, match="did not finish") as refused:
+        reversal.run_cases([case], realisations=2, jobs=1, reuse=True)
+    assert str(d / "log.r2") in str(refused.value) and "log.r1" not in str(refused.value)
+    with pytest.raises(SystemExit, match="r3.dat \\(missing\\)"):
+        reversal.run_cases([case], realisations=3, jobs=1, reuse=True)
+    # the driver stops with the message before reporting anything
+    with pytest.raises(SystemExit, match="log.r2 \\(no 'reversal: done'\\); run them with --resume"):
+        reversal.main(["--no-run", "--realisations", "2", "--override", "rates", "0.01",
+                       "--out", str(out)])
+    assert not (out / "report.md").exists()
+    (d / "log.r2").write_text("reversal: done\n")
+    assert len(reversal.run_cases([case], realisations=2, jobs=1, reuse=True)["k"]) == 2
+
+
 def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
     d = tmp_path / "case"
     d.mkdir()

@@ -24,7 +24,9 @@ DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
 (Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md.
 
 --no-run: no simulations; average, draw and report what an earlier run left
-in DIR (for example after changing the figures, or to add the cost estimate).
+in DIR (for example after changing the figures, or to add the cost estimate);
+it stops, naming them, when a realisation there did not finish (its log lacks
+the deck's end line, or its table is missing).
 --resume: run only the realisations that have not finished in DIR, then report.
 
 --cost: times in.cost (examples/reversal/) at the scale's N and fastest rate
@@ -205,7 +207,8 @@ def main(argv=None):
                              "for the deck, e.g. set hmin_1e-2 (sweeps set 'set' themselves)")
     parser.add_argument("--no-run", action="store_true",
                         help="run nothing: average, draw and report the output an earlier run "
-                             "with the same settings left in DIR")
+                             "with the same settings left in DIR (refused, naming them, when "
+                             "realisations there did not finish)")
     parser.add_argument("--resume", action="store_true",
                         help="run only the realisations whose log in DIR does not say they "
                              "finished (after a failure or an interruption), then report all")

@@ -77,13 +77,36 @@ def finished(case_dir, seed):
         return "reversal: done" in f.read()
 
 
+class Unfinished(SystemExit):
+    """Realisations that reuse (--no-run) would read although they did not finish; a
+    SystemExit, so that uncaught it ends the command with its message."""
+
+
+def check_finished(tasks):
+    """Raise Unfinished naming every (case, seed) of tasks whose table is missing or whose
+    log lacks the deck's end line (tables without a log, copied from elsewhere, pass)."""
+    bad = []
+    for case, seed in tasks:
+        table, log = (os.path.join(case["dir"], name) for name in (f"r{seed}.dat", f"log.r{seed}"))
+        if not os.path.exists(table):
+            bad.append(table + " (missing)")
+        elif os.path.exists(log) and not finished(case["dir"], seed):
+            bad.append(log + " (no 'reversal: done')")
+    if bad:
+        raise Unfinished("reversal: --no-run: these realisations did not finish: "
+                         + ", ".join(bad) + "; run them with --resume")
+
+
 def run_cases(cases, realisations, jobs, reuse=False, resume=False):
     """Every realisation of every case, J at a time; returns {key: [tables]}.
 
-    reuse: run nothing, read the r<seed>.dat an earlier run left in each dir.
+    reuse: run nothing, read the r<seed>.dat an earlier run left in each dir (and
+    refuse, check_finished(), when one did not finish).
     resume: run only the realisations that have not finished (see finished())."""
     tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
     results = {case["key"]: [] for case in cases}
+    if reuse:
+        check_finished(tasks)
     if reuse or resume:
         for case, seed in tasks:
             if reuse or finished(case["dir"], seed):

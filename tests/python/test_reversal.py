@@ -669,6 +669,70 @@ def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
     assert sorted(t["s"][0] for t in tables["k"]) == [1.0, 2.0, 3.0]
 
 
+def fake_realisations(monkeypatch):
+    """runner.run_one replaced by a synthetic realisation with every deck column;
+    returns the list of (case folder, seed) it ran."""
+    from test_convergence import deck_columns
+    ran = []
+
+    def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+        ran.append((os.path.relpath(outdir, os.path.dirname(os.path.dirname(outdir))), seed))
+        table = synthetic_reversal(0.5 + 0.05 * seed)[0]
+        out = os.path.join(outdir, f"r{seed}.dat")
+        n = len(table["strain"])
+        np.savetxt(out, np.column_stack([table.get(c, np.ones(n)) for c in deck_columns()]),
+                   header=" ".join(deck_columns()))
+        with open(os.path.join(outdir, f"log.r{seed}"), "w") as f:
+            f.write("reversal: done\n")
+        return seed, out, 0.0
+
+    monkeypatch.setattr(reversal.runner, "run_one", run_one)
+    return ran
+
+
+def test_sweeps_copy_the_realisations_they_share(tmp_path, monkeypatch):
+    ran = fake_realisations(monkeypatch)
+    out = str(tmp_path / "out")
+    words = ["--out", out, "--realisations", "2", "--jobs", "1"]
+    reversal.main(["--figure", "2b"] + words)
+    assert ("fig2b/base", 1) in ran and len(ran) == 10
+    # 2c's base (k 0) is 2b's base: the same deck words, so copied; its other cases run
+    del ran[:]
+    reversal.main(["--figure", "2c", "--resume"] + words)
+    assert sorted(ran) == [(f"fig2c/{k}", s) for k in ("rep_1e-6", "rep_1e-7", "rep_1e-8")
+                           for s in (1, 2)]
+    for name in ("r1.dat", "log.r1", "words.r1.json"):
+        assert (tmp_path / "out/fig2c/base" / name).read_bytes() == \
+            (tmp_path / "out/fig2b/base" / name).read_bytes()
+    # Fig. 3's full rest is 2c's rep_1e-6; its short rest differs in rest_strain
+    del ran[:]
+    reversal.main(["--figure", "3", "--resume"] + words)
+    assert sorted(ran) == [("fig3/rep_1e-6_rest_strain0.01", 1), ("fig3/rep_1e-6_rest_strain0.01", 2)]
+    # without --resume, another invocation runs its own (a rebuilt package may differ) ...
+    del ran[:]
+    reversal.main(["--figure", "2c"] + words)
+    assert len(ran) == 8
+    # ... but one invocation shares among its figures: 2b's base is then 2c's
+    del ran[:]
+    settings = dict(reversal.SCALES["quick"], realisations=2)
+    since = reversal.runner.time.time()
+    for figure in ("2b", "2c"):
+        reversal.run_sweep(figure, settings, "quick", out, 1, [], since=since)
+    assert len(ran) == 10 + 6 and ("fig2c/base", 1) not in ran
+    # and Fig. 1's fastest rate is the sweeps' base (realisation 1 renders the snapshots)
+    fig1 = reversal.cli.figure1_cases(settings, out, [])[-1]
+    base = next(c for c in reversal.cli.sweep_run_cases("2b", settings, "quick", out, [])
+                if c["set"] == "base")
+    assert reversal.runner.case_identity(fig1, 2) == reversal.runner.case_identity(base, 2)
+
+
+def test_identity_is_what_lammps_runs():
+    # LAMMPS keeps the first -var of a name; the output paths and pictures do not count
+    assert reversal.runner.identity(["-var", "set", "mu_1", "-var", "out", "a.dat",
+                                     "-var", "set", "base", "-var", "images", "yes"]) == \
+        dict(variables={"set": "mu_1"}, others=[])
+
+
 def test_driver_overrides_scale_settings_and_passes_the_rest_to_the_deck():
     settings = dict(reversal.SCALES["quick"])
     extra = reversal.apply_overrides(settings, [("rates", "0.001,0.0005"), ("N", "600"),

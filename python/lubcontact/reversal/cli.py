@@ -21,7 +21,10 @@ reversed}.png (dump image of realisation 1) and DIR/report.md.
 of the paper's Figs. 2 and 3 at the scale's fastest rate, one ensemble per
 parameter set of potentials/ness_sun.lubcontact (table SWEEPS). Results:
 DIR/fig<F>/<case>/r<seed>.dat, DIR/fig<F>/mean_<case>.csv, DIR/fig<F>_<name>.png
-(Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md.
+(Fig. 3 also DIR/figA2b_pdf_h.png) and DIR/report_fig<F>.md. A realisation
+whose deck words (runner.identity) are those of one that finished elsewhere in
+DIR during this invocation (with --resume: ever) is copied from there, not run:
+base in 2a, 2b, 2c and Fig. 1, rep_1e-6 in 2c and Fig. 3.
 
 --no-run: no simulations; average, draw and report what an earlier run left
 in DIR (for example after changing the figures, or to add the cost estimate);
@@ -52,11 +55,17 @@ from .cost import cost_text, measure_cost
 from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
 
-def run_ensembles(cases, settings, jobs, outdir, reuse, resume):
+def run_ensembles(cases, settings, jobs, outdir, reuse, resume, share_from=None):
     """Run (or with reuse read) and average every case; returns (means, {key: the
-    realisations' tables}, wall seconds of the runs or None when nothing ran here)."""
+    realisations' tables}, wall seconds of the runs or None when nothing ran here).
+
+    share_from: (DIR, since): copy the realisations that finished elsewhere in DIR
+    with the same deck words since then (with resume: whenever) instead of running
+    them (runner.run_cases)."""
     t0 = time.time()
-    tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume)
+    if share_from and resume:
+        share_from = (share_from[0], 0.0)
+    tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume, share_from)
     walls = None if reuse else time.time() - t0
     return runner.average_cases(cases, tables, outdir), tables, walls
 
@@ -66,17 +75,30 @@ def cost_file(out, path=None):
     return path or os.path.join(os.path.dirname(out), "cost_paper.json")
 
 
-def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, cost_path=None):
+def figure1_cases(settings, out, extra):
+    """The cases of Fig. 1: set base (unless extra names another) at every rate; the
+    fastest's realisation 1 renders the snapshots."""
+    rates = sorted(settings["rates"])
+    # set named as a sweep names it, so that the sweeps' base case is the same run
+    extra = list(extra) + ["-var", "set", "base"]
+    return [dict(key=f"gdot_{r:g}", settings=settings, rate=r, extra=extra,
+                 dir=os.path.join(out, f"gdot_{r:g}"),
+                 image_prefix=os.path.join(out, "snapshot") if r == rates[-1] else None)
+            for r in rates]
+
+
+def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, cost_path=None,
+                since=None):
     """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path.
 
-    cost_path: the --cost estimate the report quotes (default: cost_file(out))."""
+    cost_path: the --cost estimate the report quotes (default: cost_file(out)); since:
+    realisations that finished in out since then with the same deck words are copied,
+    not run (default: now)."""
     rates = sorted(settings["rates"])
     fastest = rates[-1]
-    cases = [dict(key=f"gdot_{r:g}", settings=settings, rate=r, extra=extra,
-                  dir=os.path.join(out, f"gdot_{r:g}"),
-                  image_prefix=os.path.join(out, "snapshot") if r == fastest else None)
-             for r in rates]
-    means, tables, walls = run_ensembles(cases, settings, jobs, out, reuse, resume)
+    cases = figure1_cases(settings, out, extra)
+    means, tables, walls = run_ensembles(cases, settings, jobs, out, reuse, resume,
+                                         (out, time.time() if since is None else since))
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=settings,
                               label=f"St {stokes_number(c['rate']):g}") for c in cases}
@@ -112,18 +134,25 @@ def deck_var(extra, name, default=None):
     return default
 
 
-def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False):
-    """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path."""
-    rate = max(settings["rates"])
+def sweep_run_cases(figure, settings, scale, out, extra):
+    """The cases of a sweep at the scale's fastest rate, in out/fig<F>/<key>/."""
     fdir = os.path.join(out, f"fig{figure}")
-    cases = []
-    for key, set_name, label, changes in sweep_cases(figure, scale):
-        cases.append(dict(key=key, set=set_name, label=label, changes=changes,
-                          settings=dict(settings, **changes),
-                          rate=rate, extra=list(extra) + ["-var", "set", set_name],
-                          dir=os.path.join(fdir, key)))
+    return [dict(key=key, set=set_name, label=label, changes=changes,
+                 settings=dict(settings, **changes), rate=max(settings["rates"]),
+                 extra=list(extra) + ["-var", "set", set_name], dir=os.path.join(fdir, key))
+            for key, set_name, label, changes in sweep_cases(figure, scale)]
+
+
+def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False, since=None):
+    """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path.
+
+    since: as for run_figure1 (a case of another figure, or Fig. 1's base, that ran
+    with the same deck words is copied, not run again)."""
+    fdir = os.path.join(out, f"fig{figure}")
+    cases = sweep_run_cases(figure, settings, scale, out, extra)
     os.makedirs(fdir, exist_ok=True)
-    means, tables, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume)
+    means, tables, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume,
+                                         (out, time.time() if since is None else since))
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
                               pdf=figures.case_pdfs(c["dir"], seeds)) for c in cases}
@@ -220,6 +249,7 @@ def main(argv=None):
                         help="the paper-scale cost estimate that --cost writes and Fig. 1 "
                              "reports quote (default: cost_paper.json in DIR's parent folder)")
     args = parser.parse_args(argv)
+    started = time.time()
     if args.subcommand:
         parser.error(f"the subcommand comes first: {prog} {args.subcommand} ...")
     args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
@@ -248,10 +278,10 @@ def main(argv=None):
               f"{args.out}", flush=True)
         if fig == "1":
             path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run,
-                               args.resume, args.cost_file)
+                               args.resume, args.cost_file, since=started)
         else:
             path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run,
-                             args.resume)
+                             args.resume, since=started)
         print(f"reversal: report {path}")
         print(open(path).read())
     return 0

@@ -4,7 +4,10 @@ A case is a dict: key, settings (of a scale, protocol.SCALES), rate, dir (its
 output folder), extra (-var words for the deck) and optionally image_prefix
 (the dump-image snapshots of seed 1).  Realisation <seed> of a case writes
 dir/r<seed>.dat, its log dir/log.r<seed> and its PDF(h) snapshots
-dir/pdf_r<seed>_{steady,rest,reversed}.dat.
+dir/pdf_r<seed>_{steady,rest,reversed}.dat, and the deck words it runs with
+dir/words.r<seed>.json (identity()): a realisation whose words are those of one
+that finished in another folder of the same output tree is copied from there,
+not run again (share_from of run_cases).
 
 The decks are the package's data: data/examples/reversal/ (in.reversal,
 in.cost and what they include), data/examples/packing/in.packing and
@@ -15,7 +18,10 @@ examples/ and potentials/; an installed package holds copies).
 
 import concurrent.futures
 import csv
+import glob
+import json
 import os
+import shutil
 import subprocess
 import time
 
@@ -47,22 +53,46 @@ def run_deck(deck, log, words):
     subprocess.run(args, cwd=deck_dir(), check=True)
 
 
+def deck_words(settings, rate, seed, extra=()):
+    """The -var words of one realisation of in.reversal, less its output paths."""
+    args = ["-var", "seed", str(seed), "-var", "gdot", str(rate)]
+    for key in ("N", "phi", "dt", "pre_strain", "rest_strain", "post_strain", "npoints",
+                "per_decade", "ramp_strain", "ramp_floor", "post_rate"):
+        args += ["-var", key, str(settings[key])]
+    for key in DECK_SWITCHES:
+        args += ["-var", key, "yes" if settings[key] else "no"]
+    return args + list(extra)
+
+
+# deck variables that say where the output goes or add pictures, not what is simulated
+OUTPUT_VARS = ("out", "pdf_prefix", "images", "image_prefix")
+
+
+def identity(words):
+    """What in.reversal runs with words: {variable: value} as LAMMPS takes them (the
+    first -var of a name wins), without OUTPUT_VARS, and any other word in order."""
+    variables, others, k = {}, [], 0
+    while k < len(words):
+        if words[k] == "-var" and k + 2 < len(words):
+            variables.setdefault(words[k + 1], words[k + 2])
+            k += 3
+        else:
+            others.append(words[k])
+            k += 1
+    return dict(variables={k: v for k, v in sorted(variables.items()) if k not in OUTPUT_VARS},
+                others=others)
+
+
 def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
     """One realisation; returns (seed, output file, wall seconds).
 
     image_prefix: also render the dump-image snapshots <prefix>_{steady,rest,reversed}.png."""
     os.makedirs(outdir, exist_ok=True)
     out = os.path.join(outdir, f"r{seed}.dat")
-    args = ["-var", "seed", str(seed), "-var", "gdot", str(rate), "-var", "out", out,
-            "-var", "pdf_prefix", os.path.join(outdir, f"pdf_r{seed}")]
-    for key in ("N", "phi", "dt", "pre_strain", "rest_strain", "post_strain", "npoints",
-                "per_decade", "ramp_strain", "ramp_floor", "post_rate"):
-        args += ["-var", key, str(settings[key])]
-    for key in DECK_SWITCHES:
-        args += ["-var", key, "yes" if settings[key] else "no"]
+    args = ["-var", "out", out, "-var", "pdf_prefix", os.path.join(outdir, f"pdf_r{seed}")]
     if image_prefix:
         args += ["-var", "images", "yes", "-var", "image_prefix", image_prefix]
-    args += list(extra)
+    args += deck_words(settings, rate, seed, extra)
     start = time.time()
     run_deck("in.reversal", os.path.join(outdir, f"log.r{seed}"), args)
     return seed, out, time.time() - start
@@ -97,12 +127,47 @@ def check_finished(tasks):
                          + ", ".join(bad) + "; run them with --resume")
 
 
-def run_cases(cases, realisations, jobs, reuse=False, resume=False):
+def words_file(case_dir, seed):
+    return os.path.join(case_dir, f"words.r{seed}.json")
+
+
+def case_identity(case, seed):
+    return identity(deck_words(case["settings"], case["rate"], seed, case.get("extra", ())))
+
+
+def identical(root, since, want, seed, own_dir):
+    """A folder under root, not own_dir, holding realisation seed finished with the
+    identity want, its log written at `since` or later; None if there is none."""
+    for path in sorted(glob.glob(os.path.join(root, "**", f"words.r{seed}.json"), recursive=True)):
+        folder = os.path.dirname(path)
+        if os.path.abspath(folder) == os.path.abspath(own_dir) or not finished(folder, seed):
+            continue
+        if os.path.getmtime(os.path.join(folder, f"log.r{seed}")) < since:
+            continue
+        with open(path) as f:
+            if json.load(f) == want:
+                return folder
+    return None
+
+
+def copy_realisation(source, case_dir, seed):
+    """Copy realisation seed's table, log, PDF(h) snapshots and words to case_dir."""
+    os.makedirs(case_dir, exist_ok=True)
+    names = [f"r{seed}.dat", f"log.r{seed}", f"words.r{seed}.json"]
+    names += [os.path.basename(p) for p in glob.glob(os.path.join(source, f"pdf_r{seed}_*.dat"))]
+    for name in names:
+        shutil.copy2(os.path.join(source, name), os.path.join(case_dir, name))
+
+
+def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=None):
     """Every realisation of every case, J at a time; returns {key: [tables]}.
 
     reuse: run nothing, read the r<seed>.dat an earlier run left in each dir (and
     refuse, check_finished(), when one did not finish).
-    resume: run only the realisations that have not finished (see finished())."""
+    resume: run only the realisations that have not finished (see finished()).
+    share_from: (root, since): a realisation that finished in another folder under
+    root with the same identity() and a log written at since or later is copied
+    from there instead of run (not those that render snapshots)."""
     tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
     results = {case["key"]: [] for case in cases}
     if reuse:
@@ -116,6 +181,24 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False):
             return results
         tasks = [(case, seed) for case, seed in tasks if not finished(case["dir"], seed)]
         print(f"reversal: resuming, {len(tasks)} realisations left to run", flush=True)
+    if share_from:
+        left = []
+        for case, seed in tasks:
+            source = (None if case.get("image_prefix") and seed == 1 else
+                      identical(*share_from, case_identity(case, seed), seed, case["dir"]))
+            if source is None:
+                left.append((case, seed))
+                continue
+            copy_realisation(source, case["dir"], seed)
+            results[case["key"]].append(
+                analysis.read_table(os.path.join(case["dir"], f"r{seed}.dat")))
+            print(f"reversal: {case['key']}, seed {seed}: the same run as {source}, copied",
+                  flush=True)
+        tasks = left
+        for case, seed in tasks:    # what each runs with, for later runs to find
+            os.makedirs(case["dir"], exist_ok=True)
+            with open(words_file(case["dir"], seed), "w") as f:
+                json.dump(case_identity(case, seed), f, indent=1)
     done = 0
     t0 = time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:

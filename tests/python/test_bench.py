@@ -122,3 +122,16 @@ def test_reversal_report_quotes_the_benchmark_for_its_settings(tmp_path):
                     ("kn", 20000.0, 200000.0, 0.003, 0.18)]
     assert reversal.benchmark_accuracy(dict(dt=0.001), (0.003,), str(tmp_path / "none.csv")) == []
 
+
+
+def test_accuracy_metrics_are_the_drivers_measurement():
+    # bench/accuracy.py takes its numbers from lubcontact.reversal.measure: on a table of
+    # known answers (test_drag_check's), sigma^l over the steady total stress
+    from test_drag_check import synthetic
+    m = accuracy.metrics(synthetic(3.0 * accuracy.SET["eta"] * 0.003, 2.5, 0.3), 0.003)
+    assert m["eta_r"] == pytest.approx(3.0)
+    assert m["contact_share"] == pytest.approx(0.5) and m["Zc"] == 1.0
+    assert m["early_l"] == pytest.approx(0.1)              # strain 1e-4: before the plateau
+    assert m["plateau_l"] == pytest.approx(0.25)           # 2.5 x a tenth over 3e-4..1e-2
+    assert m["min_s"] == pytest.approx(0.3, abs=0.01)
+    assert m["min_s_strain"] == pytest.approx(0.2, rel=0.2)

@@ -46,11 +46,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lcbench  # noqa: E402
 
 from lubcontact import analysis  # noqa: E402  (lcbench put python/ on the path)
-from lubcontact.reversal.protocol import shear_rate  # noqa: E402
+from lubcontact.reversal.measure import measurements  # noqa: E402
+from lubcontact.reversal.protocol import parameter_set, shear_rate  # noqa: E402
 
 DECK_DIR = os.path.join(lcbench.REPO, "examples", "reversal")
 PROTOCOL = dict(pre_strain=1.5, rest_strain=0.5, post_strain=0.6, npoints=20, per_decade=5)
-ETA = 0.1
+SET = parameter_set("base")    # eta, h_min and mu_p of every run
 BASE = dict(dt=1e-3, St=0.1, kn=2e4, hmax=0.05, level="full", ramp=False)
 
 
@@ -99,7 +100,7 @@ def run_protocol(s, N, seed, workdir):
     kt = 2.0 / 7.0 * s["kn"]
     with open(params, "w") as f:
         f.write("# eta h_min h_max k_n k_t mu_p k_rep (bench/accuracy.py)\n"
-                f"bench {ETA} 0.001 {s['hmax']} {s['kn']} {kt} 0.2 0.0\n")
+                f"bench {SET['eta']} {SET['h_min']} {s['hmax']} {s['kn']} {kt} {SET['mu_p']} 0.0\n")
     # the deck's pair_style line, with the sweep's lubrication level
     with open(os.path.join(DECK_DIR, "in.reversal")) as f:
         deck = f.read()
@@ -131,23 +132,16 @@ def run_protocol(s, N, seed, workdir):
 
 
 def metrics(table, gdot):
-    s_steady = analysis.steady_mean(table, "s")
-    rev = analysis.reversed_phase(table)
-    strain = rev["strain"]
-    plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
-    min_strain, min_value = analysis.minimum(strain, rev["s"], lo=1e-4, hi=1.0)
-    return dict(eta_r=s_steady / (ETA * gdot),
-                contact_share=analysis.steady_mean(table, "s_c") / s_steady,
-                Zc=analysis.steady_mean(table, "Zc"),
-                early_l=analysis.value_at(strain, rev["s_l"], EARLY) / s_steady,
-                plateau_l=float(np.mean(rev["s_l"][plateau])) / s_steady,
-                min_s=min_value / s_steady, min_s_strain=min_strain)
+    """A run's metrics, from the driver's measurement of a realisation; sigma^l over
+    the steady sigma (not sigma^l), the minimum of sigma from strain 1e-3 on."""
+    m = measurements(table, rate=gdot)
+    return dict(eta_r=m["eta_r"], contact_share=m["contact_share"], Zc=m["Zc_steady"],
+                early_l=m["s_l_at_1e-4"] / m["s_bar"], plateau_l=m["s_l_plateau"] / m["s_bar"],
+                min_s=m["s_min_share"], min_s_strain=m["s_min_strain"])
 
 
 STEADY = ("eta_r", "contact_share", "Zc")
 TRANSIENT = ("early_l", "plateau_l", "min_s", "min_s_strain")
-EARLY = 1e-4              # strain after reversal of early_l
-PLATEAU = (3e-4, 1e-2)    # strains after reversal over which plateau_l is averaged
 
 
 def relative_error(metric, value, reference):

@@ -3,6 +3,7 @@
 import os
 import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -38,6 +39,13 @@ def test_average_tables_mean_and_standard_error():
     np.testing.assert_allclose(mean["s"], synthetic_table(1.0)["s"])
     # two samples a, a+2: std (ddof 1) = sqrt(2), sem = 1
     np.testing.assert_allclose(sem["s"], np.ones(11))
+
+
+def test_standard_error_of_samples_along_an_axis():
+    np.testing.assert_allclose(analysis.standard_error([[1.0, 2.0], [3.0, 6.0]]),
+                               [1.0, 2.0])            # std (ddof 1) sqrt(2) a, over sqrt(2)
+    assert analysis.standard_error([1.0, 2.0, 3.0, 6.0]) == pytest.approx(np.std([1, 2, 3, 6], ddof=1) / 2)
+    np.testing.assert_array_equal(analysis.standard_error([[4.0, 5.0]]), [0.0, 0.0])   # one sample
 
 
 def test_average_tables_refuses_different_points():
@@ -121,7 +129,7 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
 
 def test_estimates_are_mean_and_standard_error_over_realisations():
     tables = [synthetic_reversal(c)[0] for c in (0.5, 0.55, 0.65, 0.7)]
-    est = reversal.report.estimates(tables)
+    est = reversal.measure.estimates(tables)
     assert est["contact_share"].mean == pytest.approx(0.6)
     assert est["contact_share"].se == pytest.approx(np.std([0.5, 0.55, 0.65, 0.7], ddof=1) / 2)
     assert est["contact_share"].n == 4 and not est["contact_share"].log
@@ -132,18 +140,18 @@ def test_estimates_are_mean_and_standard_error_over_realisations():
 
 
 def test_shown_needs_the_papers_value_within_two_standard_errors_and_its_precision(monkeypatch):
-    report = reversal.report
+    criteria = reversal.criteria
     contacts = (0.5, 0.55, 0.65, 0.7)                 # mean 0.6, SE 0.0456
     tables = [synthetic_reversal(c)[0] for c in contacts]
     mean, _ = analysis.average_tables(tables)
     se = np.std(contacts, ddof=1) / 2
-    criterion = report.CRITERIA["steady_contact"]
+    criterion = criteria.CRITERIA["steady_contact"]
 
     def row(paper_value, precision):
-        paper = report.Paper(paper_value, precision)
-        monkeypatch.setitem(report.CRITERIA, "steady_contact",
+        paper = criteria.Paper(paper_value, precision)
+        monkeypatch.setitem(criteria.CRITERIA, "steady_contact",
                             criterion._replace(paper=dict(contact_share=paper)))
-        rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+        rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
         return next(r for r in rows if r[0] == criterion.shape)
 
     # a paper value 1 SE off the measured mean is inside 2 SE, 3 SE off is not, when the
@@ -155,21 +163,21 @@ def test_shown_needs_the_papers_value_within_two_standard_errors_and_its_precisi
     shape, measured, paper, _ = row(0.65, 0.01)
     assert measured == f"0.6 ± {se:.2g}" and paper == "0.65 ± 0.01"
     # with the table's own reading (0.6 ± 0.1) the synthetic ensemble shows it
-    monkeypatch.setitem(report.CRITERIA, "steady_contact", criterion)
-    rows = report.figure1_shapes({0.001: mean}, None, {0.001: tables})
+    monkeypatch.setitem(criteria.CRITERIA, "steady_contact", criterion)
+    rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
     assert dict((r[0], r[-1]) for r in rows)[criterion.shape]
 
 
 def test_figure1_shapes_with_realisations_at_two_rates():
     tables = [synthetic_reversal(c)[0] for c in (0.55, 0.65)]
     mean, _ = analysis.average_tables(tables)
-    rows = reversal.report.figure1_shapes({0.0005: mean, 0.001: mean}, None,
+    rows = reversal.criteria.figure1_shapes({0.0005: mean, 0.001: mean}, None,
                                           {0.0005: tables, 0.001: tables})
     names = ["steady_contact", "steady_Zc", "steady_P", "steady_open_close", "rest_Zc",
              "rest_fabric", "reversal_resumes", "reversal_surge", "reversal_Zhmin",
              "reversal_P_l", "reversal_A_sign", "reversal_recovers", "reversal_minimum",
              "rate_collapse"]
-    assert [r[0] for r in rows] == [reversal.report.CRITERIA[n].shape for n in names]
+    assert [r[0] for r in rows] == [reversal.CRITERIA[n].shape for n in names]
     shown_by = {n: r[-1] for n, r in zip(names, rows)}
     # the synthetic shapes sit at the paper's values (Z_c 1.5, sigma^l at 1e-4 steady, a
     # surge of 1.75 x at 1e-3, Z_hmin's minimum at 1e-2)
@@ -177,6 +185,25 @@ def test_figure1_shapes_with_realisations_at_two_rates():
                                      "reversal_surge", "reversal_Zhmin", "rate_collapse"))
     assert all(" ± " in r[1] for r in rows)
     assert rows[-1][1].startswith("max difference 0.00 ± 0")
+
+
+def test_a_criterion_is_one_entry(monkeypatch):
+    tables = [synthetic_reversal(c)[0] for c in (0.55, 0.65)]
+    mean, _ = analysis.average_tables(tables)
+    criteria = reversal.criteria
+    monkeypatch.setitem(criteria.CRITERIA, "steady_repulsion", criteria.Criterion(
+        "1", "steady: sigma^r below sigma^c", "7 Steady state: (a test's)",
+        lambda c, x: (f"{x.m['rep_ratio']:.2f}", x.m["rep_ratio"] < c.limits["below"]),
+        dict(below=1.0)))
+    # a sweep's criterion whose cases are missing is left out
+    monkeypatch.setitem(criteria.CRITERIA, "mu_none", criteria.Criterion(
+        "2b", "never", "7 mu_p", lambda c, sw: None))
+    rows = criteria.figure1_shapes({0.001: mean}, None, {0.001: tables})
+    assert rows[-1] == ("steady: sigma^r below sigma^c", "0.50", "", True)
+    ms = {k: dict(s_l_peak_strain=1e-3, s_l_peak=1.0, s_l_steady=1.0, s_bar=b, **{"s_l_at_1e-3": 1.0})
+          for k, b in (("0", 1.0), ("1", 2.0))}
+    assert [r[0] for r in criteria.sweep_shapes("2b", ms)] == \
+        [criteria.CRITERIA[n].shape for n in ("mu_small_strain", "mu_large_strain")]
 
 
 def test_peak_of_a_column_the_run_could_not_measure_is_nan():
@@ -413,7 +440,7 @@ def test_sweep_shapes_fig3_tolerance_from_the_realisations():
     # its standard error brings 2.0 within 2 SE + 0.25
     ms = shape_measurements(**{"full rest": (1e-3, 1.0, 1, 1, 1, 0.06, 0.08),
                                "rest 0.01": (1e-3, 2.6, 1, 1, 1, 0.06, 0.06)})
-    Estimate = reversal.report.Estimate
+    Estimate = reversal.Estimate
 
     def est(se):
         return {"rest 0.01": {"s_l_peak_ratio": Estimate(2.6, se, 4)},
@@ -429,7 +456,7 @@ def test_sweep_shapes_fig3_tolerance_from_the_realisations():
 
 def test_sweep_report_tabulates_every_case(tmp_path, monkeypatch):
     table = synthetic_table()
-    monkeypatch.setattr(reversal.report, "measurements", lambda mean, settings: dict(
+    monkeypatch.setattr(reversal.measure, "measurements", lambda mean, settings, rate=None: dict(
         s_bar=2.0, contact_share=0.6, rep_ratio=0.25, s_l_steady=1.0, **{"s_l_at_1e-4": 1.1},
         s_l_peak=1.5, s_l_peak_strain=1e-3, Zhmin_min=1.2, Zhmin_min_strain=1e-2, h_steady=0.006,
         h_end_rest=0.008, s_end_share=0.9, **{"s_l_at_1e-3": 1.4}))
@@ -454,6 +481,36 @@ def test_cli_help_names_every_figure(capsys):
     out = capsys.readouterr().out
     for word in ("--figure", "2a", "2b", "2c", "--sweep", "hmin", "repulsion", "--cost"):
         assert word in out
+
+
+def test_cli_subcommands_run_the_studies(capsys, tmp_path):
+    from test_convergence import write_ensemble
+    with pytest.raises(SystemExit):
+        reversal.main(["--help"])
+    out = capsys.readouterr().out
+    assert "SUBCOMMAND [its options]" in out.split("\n\n")[0]
+    for name in ("fidelity", "convergence", "compare", "drag-check"):
+        assert f"\n    {name} " in out, name
+        with pytest.raises(SystemExit) as done:
+            reversal.main([name, "--help"])
+        assert done.value.code == 0
+        assert f" {name} [-h]" in capsys.readouterr().out.split("\n")[0], name
+    # a subcommand runs its module: the convergence table of two ensembles
+    a, b = write_ensemble(tmp_path / "a", transient=1.0), write_ensemble(tmp_path / "b")
+    assert reversal.main(["convergence", "--out", str(tmp_path / "conv"), "--case",
+                          f"St 1e-2={a}", "--limit", f"limit={b}"]) == 0
+    assert "Stokes-number convergence" in (tmp_path / "conv.md").read_text()
+    # after the driver's options it is refused, not taken for one
+    with pytest.raises(SystemExit) as done:
+        reversal.main(["--scale", "quick", "compare"])
+    assert done.value.code == 2
+    assert "the subcommand comes first" in capsys.readouterr().err
+    # the modules run on their own as before
+    for module in ("lubcontact.reversal.fidelity", "lubcontact.reversal.convergence",
+                   "lubcontact.compare", "lubcontact.drag_check"):
+        usage = subprocess.run([sys.executable, "-m", module, "--help"], check=True,
+                               capture_output=True, text=True).stdout.split("\n")[0]
+        assert usage.startswith(f"usage: python3 -m {module} "), usage
 
 
 def launcher():
@@ -565,6 +622,28 @@ def test_run_cases_reuse_reads_earlier_output(tmp_path):
     assert reversal.wall_text(12.4) == "Wall time of the runs started by this invocation: 12 s."
 
 
+def test_no_run_refuses_an_unfinished_realisation(tmp_path):
+    out = tmp_path / "out"
+    d = out / "gdot_0.01"
+    d.mkdir(parents=True)
+    for seed, end in ((1, "reversal: done, output in r1.dat\n"), (2, "Step Temp\n100 0.1\n")):
+        (d / f"r{seed}.dat").write_text("# phase strain s\n1 0.5 1.0\n")
+        (d / f"log.r{seed}").write_text("LAMMPS\n" + end)      # r2: cut short, no end line
+    case = dict(key="k", dir=str(d), settings={}, rate=0.01)
+    with pytest.raises(SystemExit, match="did not finish") as refused:
+        reversal.run_cases([case], realisations=2, jobs=1, reuse=True)
+    assert str(d / "log.r2") in str(refused.value) and "log.r1" not in str(refused.value)
+    with pytest.raises(SystemExit, match="r3.dat \\(missing\\)"):
+        reversal.run_cases([case], realisations=3, jobs=1, reuse=True)
+    # the driver stops with the message before reporting anything
+    with pytest.raises(SystemExit, match="log.r2 \\(no 'reversal: done'\\); run them with --resume"):
+        reversal.main(["--no-run", "--realisations", "2", "--override", "rates", "0.01",
+                       "--out", str(out)])
+    assert not (out / "report.md").exists()
+    (d / "log.r2").write_text("reversal: done\n")
+    assert len(reversal.run_cases([case], realisations=2, jobs=1, reuse=True)["k"]) == 2
+
+
 def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
     d = tmp_path / "case"
     d.mkdir()
@@ -588,6 +667,70 @@ def test_resume_runs_only_what_did_not_finish(tmp_path, monkeypatch):
     tables = reversal.run_cases([case], realisations=3, jobs=1, resume=True)
     assert sorted(ran) == [2, 3]
     assert sorted(t["s"][0] for t in tables["k"]) == [1.0, 2.0, 3.0]
+
+
+def fake_realisations(monkeypatch):
+    """runner.run_one replaced by a synthetic realisation with every deck column;
+    returns the list of (case folder, seed) it ran."""
+    from test_convergence import deck_columns
+    ran = []
+
+    def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+        ran.append((os.path.relpath(outdir, os.path.dirname(os.path.dirname(outdir))), seed))
+        table = synthetic_reversal(0.5 + 0.05 * seed)[0]
+        out = os.path.join(outdir, f"r{seed}.dat")
+        n = len(table["strain"])
+        np.savetxt(out, np.column_stack([table.get(c, np.ones(n)) for c in deck_columns()]),
+                   header=" ".join(deck_columns()))
+        with open(os.path.join(outdir, f"log.r{seed}"), "w") as f:
+            f.write("reversal: done\n")
+        return seed, out, 0.0
+
+    monkeypatch.setattr(reversal.runner, "run_one", run_one)
+    return ran
+
+
+def test_sweeps_copy_the_realisations_they_share(tmp_path, monkeypatch):
+    ran = fake_realisations(monkeypatch)
+    out = str(tmp_path / "out")
+    words = ["--out", out, "--realisations", "2", "--jobs", "1"]
+    reversal.main(["--figure", "2b"] + words)
+    assert ("fig2b/base", 1) in ran and len(ran) == 10
+    # 2c's base (k 0) is 2b's base: the same deck words, so copied; its other cases run
+    del ran[:]
+    reversal.main(["--figure", "2c", "--resume"] + words)
+    assert sorted(ran) == [(f"fig2c/{k}", s) for k in ("rep_1e-6", "rep_1e-7", "rep_1e-8")
+                           for s in (1, 2)]
+    for name in ("r1.dat", "log.r1", "words.r1.json"):
+        assert (tmp_path / "out/fig2c/base" / name).read_bytes() == \
+            (tmp_path / "out/fig2b/base" / name).read_bytes()
+    # Fig. 3's full rest is 2c's rep_1e-6; its short rest differs in rest_strain
+    del ran[:]
+    reversal.main(["--figure", "3", "--resume"] + words)
+    assert sorted(ran) == [("fig3/rep_1e-6_rest_strain0.01", 1), ("fig3/rep_1e-6_rest_strain0.01", 2)]
+    # without --resume, another invocation runs its own (a rebuilt package may differ) ...
+    del ran[:]
+    reversal.main(["--figure", "2c"] + words)
+    assert len(ran) == 8
+    # ... but one invocation shares among its figures: 2b's base is then 2c's
+    del ran[:]
+    settings = dict(reversal.SCALES["quick"], realisations=2)
+    since = reversal.runner.time.time()
+    for figure in ("2b", "2c"):
+        reversal.run_sweep(figure, settings, "quick", out, 1, [], since=since)
+    assert len(ran) == 10 + 6 and ("fig2c/base", 1) not in ran
+    # and Fig. 1's fastest rate is the sweeps' base (realisation 1 renders the snapshots)
+    fig1 = reversal.cli.figure1_cases(settings, out, [])[-1]
+    base = next(c for c in reversal.cli.sweep_run_cases("2b", settings, "quick", out, [])
+                if c["set"] == "base")
+    assert reversal.runner.case_identity(fig1, 2) == reversal.runner.case_identity(base, 2)
+
+
+def test_identity_is_what_lammps_runs():
+    # LAMMPS keeps the first -var of a name; the output paths and pictures do not count
+    assert reversal.runner.identity(["-var", "set", "mu_1", "-var", "out", "a.dat",
+                                     "-var", "set", "base", "-var", "images", "yes"]) == \
+        dict(variables={"set": "mu_1"}, others=[])
 
 
 def test_driver_overrides_scale_settings_and_passes_the_rest_to_the_deck():

@@ -18,6 +18,17 @@ def test_stokes_number_of_the_decks_units_and_its_inverse():
         assert protocol.stokes_number(protocol.shear_rate(st)) == pytest.approx(st, rel=1e-15)
 
 
+def test_parameter_sets_are_read_from_the_parameter_file(tmp_path):
+    base = protocol.parameter_set("base")
+    assert base == dict(eta=0.1, h_min=0.001, h_max=0.05, k_n=20000.0, k_t=5714.285714,
+                        mu_p=0.2, k_rep=0.0)
+    assert protocol.parameter_sets()["rep_1e-6"]["k_rep"] == 1e-6
+    assert protocol.ETA_F == base["eta"]
+    path = tmp_path / "p.lubcontact"
+    path.write_text("# name eta ...\nthick 0.3 0.001 0.05 2e4 5e3 0.2 0  # a comment\n")
+    assert protocol.parameter_set("thick", str(path))["eta"] == 0.3
+
+
 def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
     exe = tmp_path / "lmp_lubcontact"
     exe.write_text("")
@@ -27,17 +38,17 @@ def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
 
 
 def test_every_criterion_cites_the_physics_notes_and_reports_use_its_wording():
-    from lubcontact.reversal import report
-    for name, c in report.CRITERIA.items():
-        assert c.notes.split()[0] in ("4", "7"), name      # docs/physics.rst: Repulsion, What the paper reports
+    from lubcontact.reversal import criteria
+    for name, c in criteria.CRITERIA.items():
+        assert c.notes.split()[0] in ("4", "7"), name      # docs/physics.rst section
         assert c.shape and isinstance(c.limits, dict), name
         for key, paper in c.paper.items():          # a value the paper states, and how precisely
             assert paper.precision > (1 if paper.log else 0), (name, key)
     # a sweep reports its shapes in the table's wording
     ms = {k: dict(s_l_peak_strain=1e-3, s_l_peak=p, s_l_steady=1.0, s_bar=1.0, h_steady=0.06,
                   h_end_rest=h) for k, p, h in (("full rest", 1.0, 0.08), ("rest 0.01", 2.0, 0.06))}
-    assert [shape for shape, *_ in report.sweep_shapes("3", ms)] == \
-        [report.CRITERIA[n].shape for n in ("full_rest_h_grows", "full_rest_no_surge",
+    assert [shape for shape, *_ in criteria.sweep_shapes("3", ms)] == \
+        [criteria.CRITERIA[n].shape for n in ("full_rest_h_grows", "full_rest_no_surge",
                                              "short_rest_surge")]
 
 
@@ -93,5 +104,6 @@ def test_pip_installs_the_driver_with_its_decks(tmp_path):
                     [str(target / "bin" / "lubcontact-reversal"), "--help"]):
         out = subprocess.run(command, cwd=tmp_path, env=env, check=True, capture_output=True,
                              text=True).stdout
-        for word in ("--figure", "--scale", "--out", "--cost-file"):
+        for word in ("--figure", "--scale", "--out", "--cost-file", "fidelity", "convergence",
+                     "compare", "drag-check"):
             assert word in out, (command, word)

@@ -37,10 +37,15 @@ def test_launcher_path_follows_the_build_folder(tmp_path, monkeypatch):
     assert lubcontact.launcher_path() == str(exe)
 
 
-def test_every_criterion_cites_the_physics_notes_and_reports_use_its_wording():
+def test_every_criterion_cites_the_physics_page_and_reports_use_its_wording():
     from lubcontact.reversal import criteria
+    from conftest import REPO
+    with open(os.path.join(REPO, "docs", "physics.rst")) as f:
+        page = f.read().splitlines()
+    sections = {title for title, rule in zip(page, page[1:])
+                if title and set(rule) == {"-"} and len(rule) == len(title)}
     for name, c in criteria.CRITERIA.items():
-        assert c.notes.split()[0] in ("4", "7"), name      # docs/physics.rst section
+        assert c.notes.split(":")[0].split(",")[0] in sections, name
         assert c.shape and isinstance(c.limits, dict), name
         for key, paper in c.paper.items():          # a value the paper states, and how precisely
             assert paper.precision > (1 if paper.log else 0), (name, key)

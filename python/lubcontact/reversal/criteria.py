@@ -1,6 +1,6 @@
 """What a run must show to reproduce the paper: CRITERIA, one entry per shape
-with its wording, the statement of docs/physics.rst it tests ("7 Reversal": the
-item "Reversal" of its section 7), the paper's values with the precision they
+with its wording, the statement of docs/physics.rst it tests ("What the paper
+reports, Reversal: ...": the section and its item), the paper's values with the precision they
 are stated to, the thresholds of its qualitative part and its check.  Adding a
 criterion is adding one entry.
 
@@ -252,112 +252,112 @@ CRITERIA = {
     # Fig. 1, at the scale's fastest rate
     "steady_contact": Criterion(
         "1", "steady: contact share of shear stress, paper 'about 60 %' (phi 0.54) read as "
-        "0.6 ± 0.1", "7 Steady state: contact stress is the larger part of the shear stress "
+        "0.6 ± 0.1", "What the paper reports, Steady state: contact stress is the larger part of the shear stress "
         "(about 60 % at phi 0.54)", stated, paper=dict(contact_share=Paper(0.6, 0.1))),
     "steady_Zc": Criterion("1", "steady: Z_c, paper 'about 1.5' read as 1.5 ± 0.3",
-                           "7 Steady state: Z_c about 1.5", stated,
+                           "What the paper reports, Steady state: Z_c about 1.5", stated,
                            paper=dict(Zc_steady=Paper(1.5, 0.3))),
     "steady_P": Criterion(
-        "1", "steady: P dominated by P^c", "7 Steady state: P dominated by its contact part",
+        "1", "steady: P dominated by P^c", "What the paper reports, Steady state: P dominated by its contact part",
         lambda c, x: (f"P^c/P = {with_se(x.m['Pc_share'], x.est['Pc_share'])}",
                       x.m["Pc_share"] > c.limits["contact_share"]), dict(contact_share=0.5)),
     "steady_open_close": Criterion(
         "1", "steady: sigma^l opening / closing, paper 'equals' read as 1.0 ± 0.2",
-        "7 Steady state: sigma^l_opening equals sigma^l_closing", stated,
+        "What the paper reports, Steady state: sigma^l_opening equals sigma^l_closing", stated,
         paper=dict(open_close_ratio=Paper(1.0, 0.2))),
     "rest_Zc": Criterion(
-        "1", "rest: Z_c drops to about zero", "7 Cessation: Z_c drops to about zero",
+        "1", "rest: Z_c drops to about zero", "What the paper reports, Cessation: Z_c drops to about zero",
         lambda c, x: (f"{with_se(x.m['Zc_steady'], x.est['Zc_steady'])} -> "
                       f"{with_se(x.m['Zc_end_rest'], x.est['Zc_end_rest'])}",
                       x.m["Zc_end_rest"] < c.limits["of_steady"] * x.m["Zc_steady"]),
         dict(of_steady=0.3)),
     "rest_fabric": Criterion("1", "rest: A_12 and Z_hmin stay",
-                             "7 Cessation: A_12 and Z_hmin stay constant", _rest_fabric,
+                             "What the paper reports, Cessation: A_12 and Z_hmin stay constant", _rest_fabric,
                              dict(of_steady=0.3, slack=0.005)),
     "reversal_resumes": Criterion(
         "1", "reversal: sigma^l at strain 1e-4 / steady, paper 'resumes its steady magnitude' "
-        "read as 1.0 ± 0.3", "7 Reversal: sigma^l resumes its steady magnitude for strains "
+        "read as 1.0 ± 0.3", "What the paper reports, Reversal: sigma^l resumes its steady magnitude for strains "
         "<= 1e-4", stated, paper={"s_l_ratio_1e-4": Paper(1.0, 0.3)}),
     "reversal_surge": Criterion(
         "1", "reversal: sigma^l surge, paper 'about 50 % above [steady] near 1e-3' read as "
         "peak/steady 1.5 ± 0.25 at a strain within a factor 3 of 1e-3 (the maximum from 2e-4 "
         "to 0.1, at least 20% above everything before 2e-4)",
-        "7 Reversal: then surges to a peak about 50 % above it near strain 1e-3", _surge,
+        "What the paper reports, Reversal: then surges to a peak about 50 % above it near strain 1e-3", _surge,
         dict(window=SURGE_WINDOW, above=SURGE_ABOVE, peak=PEAK_LOST),
         dict(s_l_peak_ratio=Paper(1.5, 0.25), s_l_peak_strain=Paper(1e-3, 3.0, log=True))),
     "reversal_Zhmin": Criterion(
         "1", "reversal: Z_hmin minimum, paper 'near 1e-2' read as a strain within a factor 3 "
-        "of 1e-2", "7 Reversal: Z_hmin falls to a minimum near 1e-2",
+        "of 1e-2", "What the paper reports, Reversal: Z_hmin falls to a minimum near 1e-2",
         lambda c, x: paper_check(c, x.est, note=f" (Z_hmin {with_se(x.m['Zhmin_min'], x.est['Zhmin_min'])})"),
         paper=dict(Zhmin_min_strain=Paper(1e-2, 3.0, log=True))),
     "reversal_P_l": Criterion(
-        "1", "reversal: P^l tensile in that window", "7 Reversal: P^l turns tensile in that window",
+        "1", "reversal: P^l tensile in that window", "What the paper reports, Reversal: P^l turns tensile in that window",
         lambda c, x: (f"min P^l/P = {with_se(x.m['Pl_min_share'], x.est['Pl_min_share'])} at "
                       f"{x.m['P_l_min_strain']:.2g}", x.m["P_l_min"] < c.limits["below"]),
         dict(below=0.0)),
     "reversal_A_sign": Criterion(
         "1", "reversal: A_12 changes sign at strain O(1)",
-        "7 Reversal: at strains of order one A_12 changes sign",
+        "What the paper reports, Reversal: at strains of order one A_12 changes sign",
         lambda c, x: (f"at {with_se(x.m['A_xy_sign_change_strain'], x.est['A_xy_sign_change_strain'], '.2g')}",
                       within(x.m["A_xy_sign_change_strain"], c.limits)), dict(lo=0.05, hi=3.0)),
     "reversal_recovers": Criterion(
-        "1", "reversal: Z_c and sigma^c recover", "7 Reversal: Z_c and sigma^c recover",
+        "1", "reversal: Z_c and sigma^c recover", "What the paper reports, Reversal: Z_c and sigma^c recover",
         lambda c, x: (f"Z_c {with_se(x.m['Zc_end'], x.est['Zc_end'])}, sigma^c/sigma_bar "
                       f"{with_se(x.m['s_c_end_share'], x.est['s_c_end_share'])} at the end",
                       x.m["Zc_end"] > c.limits["of_steady"] * x.m["Zc_steady"]),
         dict(of_steady=0.6)),
     "reversal_minimum": Criterion(
         "1", "reversal: total stress non-monotonic (minimum)",
-        "7 Reversal: the total stress is non-monotonic",
+        "What the paper reports, Reversal: the total stress is non-monotonic",
         lambda c, x: (f"min sigma/sigma_bar = {with_se(x.m['s_min_share'], x.est['s_min_share'])} "
                       f"at {x.m['s_min_strain']:.2g}",
                       x.m["s_min"] < c.limits["of_steady"] * x.m["s_bar"]), dict(of_steady=0.95)),
     "rate_collapse": Criterion(
-        "1", "rate independence: sigma/sigma_bar collapses", "7 Reversal: [the total stress] "
+        "1", "rate independence: sigma/sigma_bar collapses", "What the paper reports, Reversal: [the total stress] "
         "collapses for different shear rates when scaled by its steady value", _collapse,
         dict(from_strain=0.1, difference=0.3)),
     # Fig. 2(a): h_min
     "hmin_peak_strain": Criterion(
         "2a", "h_min 1e-2 -> 1e-3: the peak strain falls",
-        "7 h_min 1e-2 -> 1e-3 d: the peak strain scale falls about linearly", _hmin_peak_strain),
+        "What the paper reports, h_min 1e-2 -> 1e-3 d: the peak strain scale falls about linearly", _hmin_peak_strain),
     "hmin_peak_grows": Criterion("2a", "h_min 1e-2 -> 1e-3: the peak grows",
-                                 "7 h_min 1e-2 -> 1e-3 d: the peak grows", _hmin_peak_grows),
+                                 "What the paper reports, h_min 1e-2 -> 1e-3 d: the peak grows", _hmin_peak_grows),
     "hmin_saturates": Criterion("2a", "h_min near 1e-4: the peak strain saturates",
-                                "7 h_min: near 1e-4 it saturates", _hmin_saturates),
+                                "What the paper reports, h_min: near 1e-4 it saturates", _hmin_saturates),
     # Fig. 2(b): mu_p
     "mu_small_strain": Criterion(
         "2b", "mu_p 0 -> 1: small-strain (sigma^l at 1e-3) insensitive",
-        "7 mu_p 0 -> 1: small-strain response insensitive", _mu_small_strain, dict(spread=1.5)),
+        "What the paper reports, mu_p 0 -> 1: small-strain response insensitive", _mu_small_strain, dict(spread=1.5)),
     "mu_large_strain": Criterion(
         "2b", "mu_p 0 -> 1: large-strain (steady) stress grows strongly",
-        "7 mu_p 0 -> 1: large-strain stress grows strongly", _mu_large_strain, dict(growth=1.5)),
+        "What the paper reports, mu_p 0 -> 1: large-strain stress grows strongly", _mu_large_strain, dict(growth=1.5)),
     # Fig. 2(c): repulsion k
     "rep_steady_falls": Criterion("2c", "repulsion: steady stress falls as k grows",
-                                  "7 Repulsion: steady stress falls as k grows", _rep_steady_falls),
+                                  "What the paper reports, Repulsion: steady stress falls as k grows", _rep_steady_falls),
     "rep_ratio_span": Criterion(
         "2c", "repulsion: sigma^r/sigma^c spans about two decades",
-        "4 Repulsion: the paper quantifies k by the ratio of steady repulsive to contact stress",
+        "Repulsion: the paper quantifies k by the ratio of steady repulsive to contact stress",
         _rep_ratio_span, dict(span=30.0)),
     "rep_peak_lost": Criterion("2c", "repulsion: the microfragile sigma^l peak is lost as k grows",
-                               "7 Repulsion: the microfragile peak is lost", _rep_peak_lost,
+                               "What the paper reports, Repulsion: the microfragile peak is lost", _rep_peak_lost,
                                dict(peak=PEAK_LOST)),
     # Fig. 3: large k, full and very short rest
     "full_rest_h_grows": Criterion(
         "3", "large k, full rest: <h> grows during the rest, paper '0.06 d to 0.08 d' read as "
-        "end/start 1.33 ± 0.15", "7 Repulsion: the microfragile peak is lost (the paper's "
+        "end/start 1.33 ± 0.15", "What the paper reports, Repulsion: the microfragile peak is lost (the paper's "
         "Fig. 3(a): <h> grows from about 0.06 d to 0.08 d during the rest)",
         _rests(lambda c, sw: paper_check(
             c, sw.est["full rest"],
             note=f" ({sw.ms['full rest']['h_steady']:.4f} -> {sw.ms['full rest']['h_end_rest']:.4f})")),
         paper=dict(h_rest_growth=Paper(4 / 3, 0.15))),
     "full_rest_no_surge": Criterion(
-        "3", "large k, full rest: no sigma^l surge", "7 Repulsion: the microfragile peak is lost",
+        "3", "large k, full rest: no sigma^l surge", "What the paper reports, Repulsion: the microfragile peak is lost",
         _rests(lambda c, sw: (f"peak/steady {sw.text('full rest', 's_l_peak_ratio')}",
                               sw.peak_ratio["full rest"] < c.limits["peak"]
                               or not sw.surge["full rest"])), dict(peak=PEAK_LOST)),
     "short_rest_surge": Criterion(
         "3", "large k, rest 0.01: the sigma^l surge comes back, paper 'about +100 %' read as "
-        "peak/steady 2.0 ± 0.25, above the full rest's", "7 Repulsion: it comes back (about "
+        "peak/steady 2.0 ± 0.25, above the full rest's", "What the paper reports, Repulsion: it comes back (about "
         "+100 % in sigma^l) after a very short rest (strain 0.01)",
         _rests(lambda c, sw: paper_check(
             c, sw.est["rest 0.01"], note=sw.note["rest 0.01"],

@@ -15,7 +15,7 @@ from .protocol import SWEEPS, stokes_number
 
 def shape_table(rows):
     """The report's table of [(shape, measured, paper, shown)]."""
-    return (["| shape (physics-notes section 7) | measured (mean ± SE) | paper | shown? |",
+    return (["| shape (docs/physics.rst, What the paper reports) | measured (mean ± SE) | paper | shown? |",
              "| --- | --- | --- | --- |"]
             + [f"| {shape} | {measured} | {paper or '-'} | {'yes' if shown else 'no'} |"
                for shape, measured, paper, shown in rows])

@@ -16,10 +16,13 @@
 #include "fix_lubcontact_drag.h"
 #include "pair_lubcontact.h"
 
-// X(style name, class)
+// X(style name, class); the names are stringified (#name), so clang-format
+// must not space out their slashes
+// clang-format off
 #define LUBCONTACT_PAIR_STYLES(X) X(lubcontact, PairLubContact)
 #define LUBCONTACT_COMPUTE_STYLES(X) \
   X(lubcontact/stress, ComputeLubContactStress) X(lubcontact/micro, ComputeLubContactMicro)
 #define LUBCONTACT_FIX_STYLES(X) X(lubcontact/drag, FixLubContactDrag)
+// clang-format on
 
 #endif

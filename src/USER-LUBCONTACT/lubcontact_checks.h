@@ -11,6 +11,8 @@
 #ifndef LUBCONTACT_CHECKS_H
 #define LUBCONTACT_CHECKS_H
 
+#include "lubcontact_range.h"
+
 #include "error.h"
 #include "utils.h"
 
@@ -20,37 +22,22 @@
 
 namespace LubContact {
 
-// The values an argument may take besides being finite: lo .. hi, each end
-// open or closed (an infinite end is no bound), integers only if asked.
-struct Range {
-  double lo, hi;
-  bool lo_closed, hi_closed, integer;
-
-  bool contains(double v) const
-  {
-    return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi) &&
-        (!integer || v == std::floor(v));
-  }
-  // e.g. "> 0", ">= 0", "in (0, 1]", "an integer in [1, 10]"; empty for any number
-  std::string rule() const
-  {
-    std::string bounds;
-    if (std::isfinite(lo) && std::isfinite(hi))
-      bounds = fmt::format("in {}{}, {}{}", lo_closed ? "[" : "(", lo, hi, hi_closed ? "]" : ")");
-    else if (std::isfinite(lo))
-      bounds = fmt::format("{} {}", lo_closed ? ">=" : ">", lo);
-    else if (std::isfinite(hi))
-      bounds = fmt::format("{} {}", hi_closed ? "<=" : "<", hi);
-    if (!integer) return bounds;
-    return bounds.empty() ? "an integer" : "an integer " + bounds;
-  }
-};
-
-inline Range any_number() { return {-INFINITY, INFINITY, false, false, false}; }
-inline Range at_least(double lo) { return {lo, INFINITY, true, false, false}; }
-inline Range above(double lo) { return {lo, INFINITY, false, false, false}; }
-inline Range above_up_to(double lo, double hi) { return {lo, hi, false, true, false}; }
-inline Range integer_in(double lo, double hi) { return {lo, hi, true, true, true}; }
+// The rule of a range in words, e.g. "> 0", ">= 0", "in (0, 1]", "an integer
+// in [1, 10]"; empty for any number.
+inline std::string range_rule(const Range &range)
+{
+  std::string bounds;
+  const double lo = range.lo, hi = range.hi;
+  if (std::isfinite(lo) && std::isfinite(hi))
+    bounds = fmt::format("in {}{}, {}{}", range.lo_closed ? "[" : "(", lo, hi,
+                         range.hi_closed ? "]" : ")");
+  else if (std::isfinite(lo))
+    bounds = fmt::format("{} {}", range.lo_closed ? ">=" : ">", lo);
+  else if (std::isfinite(hi))
+    bounds = fmt::format("{} {}", range.hi_closed ? "<=" : "<", hi);
+  if (!range.integer) return bounds;
+  return bounds.empty() ? "an integer" : "an integer " + bounds;
+}
 
 // Whether word is a whole decimal number (no nan, inf or trailing text), and its value;
 // one beyond the range of a double reads as +-inf, which the range check refuses.
@@ -73,7 +60,7 @@ inline std::string range_problem(const std::string &name, double value, const Ra
 {
   const bool finite = std::isfinite(value);
   if (finite && range.contains(value)) return "";
-  std::string rule = range.rule();
+  std::string rule = range_rule(range);
   if (!finite) rule = rule.empty() ? "finite" : "finite and " + rule;
   if (!why.empty()) rule += " (" + why + ")";
   return fmt::format("{} must be {}, got {}{}", name, rule, value,

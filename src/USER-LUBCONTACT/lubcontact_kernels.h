@@ -455,8 +455,8 @@ inline Vec3 legacy_spin_offset(const double h_rate[6], double ly, double lz)
 
 /* ---- one pair, whole ---- */
 
-// The coefficients of a type pair, in the order of pair_coeff and of
-// parameter files (PairLubContact::init_one mixes unset type pairs).
+// The coefficients of a type pair, as pair_forces() reads them.  Their
+// names, order, ranges and mixing: one row each in lubcontact_coefficients.h.
 struct PairCoefficients {
   double eta, hmin, hmax, kn, kt, mu, krep;
 };

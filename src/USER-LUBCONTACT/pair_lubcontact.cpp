@@ -5,6 +5,7 @@
 #include "pair_lubcontact.h"
 
 #include "lubcontact_checks.h"
+#include "lubcontact_coefficients.h"
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
 #include "pair_lubcontact_loop.h"
@@ -43,20 +44,14 @@ using LubContact::Series;
 using LubContact::GapScale;
 using LubContact::ShearVelocity;
 
+using LubContact::COEFFICIENTS;
+using LubContact::NCOEFF;
+using LubContact::PairCoefficients;
+
 namespace {
-// Order of the per-type-pair coefficients, in pair_coeff and in potential files.
-enum Coeff { C_ETA = 0, C_HMIN, C_HMAX, C_KN, C_KT, C_MU, C_KREP, NCOEFF };
-const char *const coeff_names[NCOEFF] = {"eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"};
-// what each may be (h_max must also exceed h_min), and why where it is not plain
-const LubContact::Range coeff_ranges[NCOEFF] = {
-    LubContact::at_least(0.0), LubContact::above(0.0),    LubContact::above(0.0),
-    LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
-    LubContact::at_least(0.0)};
-const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
-// unset type pairs mix the pure types' values: means for lengths, viscosity
-// and friction, geometric means for stiffnesses
-const bool coeff_geometric_mean[NCOEFF] = {false, false, false, true, true, false, true};
-const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
+// the rows of the coefficients the pair style itself reads (lubcontact_coefficients.h)
+constexpr int C_HMAX = LubContact::coefficient_index(&PairCoefficients::hmax);
+static_assert(C_HMAX < NCOEFF, "h_max is a coefficient");
 const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
 const char *const PAIR_STYLE = "pair_style lubcontact";      // where the settings are read
 
@@ -263,10 +258,11 @@ bool PairLubContact::batches_apply()
 #endif
 }
 
-LubContact::PairCoefficients PairLubContact::coefficients(int i, int j) const
+PairCoefficients PairLubContact::coefficients(int i, int j) const
 {
-  return {type_coeff[C_ETA][i][j], type_coeff[C_HMIN][i][j], type_coeff[C_HMAX][i][j], type_coeff[C_KN][i][j],
-          type_coeff[C_KT][i][j],  type_coeff[C_MU][i][j],   type_coeff[C_KREP][i][j]};
+  PairCoefficients c;
+  for (int k = 0; k < NCOEFF; k++) c.*COEFFICIENTS[k].member = type_coeff[k][i][j];
+  return c;
 }
 
 LubContact::PairStep PairLubContact::pass_settings() const
@@ -443,9 +439,8 @@ void PairLubContact::settings(int narg, char **arg)
 void PairLubContact::coeff(int narg, char **arg)
 {
   if (narg != 4 && narg != 2 + NCOEFF)
-    error->all(FLERR,
-               "pair_coeff (lubcontact): expected 'I J eta h_min h_max k_n k_t mu_p k_rep' or "
-               "'I J file name', got {} arguments", narg);
+    error->all(FLERR, "{}: expected 'I J {}' or 'I J file name', got {} arguments", PAIR_COEFF,
+               LubContact::coefficient_names(), narg);
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -455,16 +450,16 @@ void PairLubContact::coeff(int narg, char **arg)
   double values[NCOEFF];
   if (narg == 4 && utils::is_double(arg[2]))
     error->all(FLERR,
-               "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
-               "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
-               arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
+               "{}: got 2 numbers ({} {}) where 'I J file name' or all {} coefficients '{}' were "
+               "expected", PAIR_COEFF, arg[2], arg[3], NCOEFF, LubContact::coefficient_names());
   std::string where = PAIR_COEFF;
   if (narg == 4)
     where = read_parameter_file(arg[2], arg[3], values);
   else
     for (int k = 0; k < NCOEFF; k++)
       if (!LubContact::parse_number(arg[2 + k], values[k]))
-        error->all(FLERR, "{}: {}", where, LubContact::not_a_number(coeff_names[k], arg[2 + k]));
+        error->all(FLERR, "{}: {}", where,
+                   LubContact::not_a_number(COEFFICIENTS[k].name, arg[2 + k]));
   check_coefficients(values, where);
 
   int count = 0;
@@ -485,17 +480,28 @@ void PairLubContact::set_coeff(int i, int j, const double *values)
 // Each coefficient finite and in its range (where: the command, or file and line).
 void PairLubContact::check_coefficients(const double *values, const std::string &where)
 {
-  for (int k = 0; k < NCOEFF; k++)
-    LubContact::check_range(error, FLERR, where, coeff_names[k], values[k], coeff_ranges[k],
-                            coeff_why[k]);
-  if (values[C_HMIN] >= values[C_HMAX])
-    error->all(FLERR, "{}: h_min ({}) must be smaller than h_max ({})", where, values[C_HMIN],
-               values[C_HMAX]);
+  const std::string problem = coefficients_problem(LubContact::coefficients_of(values));
+  if (!problem.empty()) error->all(FLERR, "{}: {}", where, problem);
 }
 
-/* Named parameter set from a parameter file: lines 'name eta h_min h_max
-   k_n k_t mu_p k_rep', text after '#' a comment.  Rank 0 reads the whole
-   file and finds its first malformed line (too few or too many words, a
+// What is wrong with a type pair's coefficients, or "" when nothing is.
+std::string PairLubContact::coefficients_problem(const PairCoefficients &c)
+{
+  for (const LubContact::CoefficientSpec &spec : COEFFICIENTS) {
+    const std::string problem =
+        LubContact::range_problem(spec.name, c.*spec.member, spec.range, spec.why);
+    if (!problem.empty()) return problem;
+  }
+  if (c.hmin >= c.hmax)
+    return fmt::format("{} ({}) must be smaller than {} ({})",
+                       LubContact::coefficient_name(&PairCoefficients::hmin), c.hmin,
+                       LubContact::coefficient_name(&PairCoefficients::hmax), c.hmax);
+  return "";
+}
+
+/* Named parameter set from a parameter file: lines of a name and the
+   coefficients in table order, text after '#' a comment.  Rank 0 reads the
+   whole file and finds its first malformed line (too few or too many words, a
    value that is no number, a name given twice); every rank then stops
    with it, or gets the set.  Numbers are tested before they are converted,
    so no tokenizer exception is thrown.  Returns "pair_coeff (lubcontact):
@@ -554,13 +560,12 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     const std::string at = fmt::format("file {} line {}", file, lineno);
     const int nwords = words.size();
     if (nwords != 1 + NCOEFF) {
-      std::string detail = "missing:";
-      if (nwords > 1 + NCOEFF)
-        detail = "extra word '" + words[1 + NCOEFF] + "'";
-      else
-        for (int k = nwords - 1; k < NCOEFF; k++) detail += std::string(" ") + coeff_names[k];
-      problem = fmt::format("{}: expected '{}', got {} word{} ({})", at, COEFF_LINE, nwords,
-                            nwords == 1 ? "" : "s", detail);
+      const std::string detail = (nwords > 1 + NCOEFF)
+          ? "extra word '" + words[1 + NCOEFF] + "'"
+          : "missing: " + LubContact::coefficient_names(nwords - 1);
+      problem = fmt::format("{}: expected 'name {}', got {} word{} ({})", at,
+                            LubContact::coefficient_names(), nwords, nwords == 1 ? "" : "s",
+                            detail);
       break;
     }
     auto seen = first_line.find(words[0]);
@@ -573,7 +578,8 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     double row[NCOEFF];
     for (int k = 0; k < NCOEFF && problem.empty(); k++)
       if (!LubContact::parse_number(words[1 + k], row[k]))
-        problem = fmt::format("{}: {}", at, LubContact::not_a_number(coeff_names[k], words[1 + k]));
+        problem = fmt::format("{}: {}", at,
+                              LubContact::not_a_number(COEFFICIENTS[k].name, words[1 + k]));
     if (!problem.empty()) break;
     if (words[0] == name) {
       for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
@@ -685,9 +691,8 @@ void PairLubContact::warn_if_no_history()
       double del[3];
       for (int k = 0; k < 3; k++) del[k] = x[i][k] - x[j][k];
       const double radsum = radius[i] + radius[j];
-      if (dot3(del, del) >= radsum * radsum || type_coeff[C_MU][it][jt] <= 0.0 ||
-          type_coeff[C_KT][it][jt] <= 0.0)
-        continue;
+      const PairCoefficients c = coefficients(it, jt);
+      if (dot3(del, del) >= radsum * radsum || c.mu <= 0.0 || c.kt <= 0.0) continue;
       // with newton off a pair with a ghost is also on the ghost's own rank
       const double w = (j < atom->nlocal || force->newton_pair) ? 1.0 : 0.5;
       const double *u = &fix_history->firstvalue[i][SIZE_HISTORY * jj];
@@ -733,9 +738,9 @@ double PairLubContact::init_one(int i, int j)
 {
   double values[NCOEFF];
   for (int k = 0; k < NCOEFF; k++) {
-    const double a = type_coeff[k][i][i], b = type_coeff[k][j][j];
     if (setflag[i][j] == 0)    // mixed anew at every init, so that fix adapt of I I carries over
-      type_coeff[k][i][j] = coeff_geometric_mean[k] ? std::sqrt(a * b) : 0.5 * (a + b);
+      type_coeff[k][i][j] =
+          LubContact::mix_coefficient(k, type_coeff[k][i][i], type_coeff[k][j][j]);
     values[k] = type_coeff[k][i][j];
   }
   set_coeff(j, i, values);
@@ -952,7 +957,8 @@ void *PairLubContact::extract(const char *name, int &dim)
 {
   dim = 2;
   for (int k = 0; k < NCOEFF; k++)
-    if (strcmp(name, coeff_names[k]) == 0) return (void *) type_coeff[k];
+    if (COEFFICIENTS[k].adaptable && strcmp(name, COEFFICIENTS[k].name) == 0)
+      return (void *) type_coeff[k];
   return nullptr;
 }
 

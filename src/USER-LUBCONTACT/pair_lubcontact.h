@@ -108,10 +108,11 @@ class PairLubContact : public Pair {
   bool kernel_reported;     // the log has said which loop runs
   bool history_checked;     // the first run set-up has looked for lost contact histories
 
-  // The coefficients of each type pair, type_type_coeff[k][i][j] (k: the order of
-  // pair_coeff): set by pair_coeff, mixing and restart, read (and written by
-  // fix adapt) through extract().  Everything else reads them as the
-  // LubContact::PairCoefficients of coefficients(i, j).
+  // The coefficients of each type pair, type_coeff[k][i][j] (k: the row of
+  // LubContact::COEFFICIENTS, lubcontact_coefficients.h): set by pair_coeff,
+  // mixing and restart, read (and written by fix adapt) through extract().
+  // Everything else reads them as the LubContact::PairCoefficients of
+  // coefficients(i, j).
   double ***type_coeff;
   double *maxrad_type;    // largest radius of each type, for the cutoff
   LubContact::PairCoefficients coefficients(int i, int j) const;
@@ -147,6 +148,7 @@ class PairLubContact : public Pair {
   bigint last_list_build = -1000;    // step of the last rebuild that compute() saw
   void set_coeff(int i, int j, const double *values);
   void check_coefficients(const double *values, const std::string &where);
+  static std::string coefficients_problem(const LubContact::PairCoefficients &c);
   std::string read_parameter_file(const char *file, const char *name, double *values);
   std::string scan_parameter_file(const char *file, const char *name, double *values,
                                   int &set_line);

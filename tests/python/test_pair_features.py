@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import reference as ref
-from conftest import coeff_line, new_lammps, per_atom, place_spheres
+from conftest import coeff_line, new_lammps, per_atom, place_spheres, run_deck, sphere_commands
 
 DT = 1e-3
 XJ = np.array([0.2, -0.1, 0.05])
@@ -93,6 +93,24 @@ def test_fix_adapt_of_a_pure_pair_carries_into_the_mixed_pair():
     explicit = per_atom(lmp, "f")
     lmp.close()
     np.testing.assert_allclose(adapted, explicit, rtol=1e-12)
+
+
+@pytest.mark.parametrize("name,value", [("eta", 0.2), ("h_min", 2e-3), ("h_max", 0.04),
+                                        ("k_n", 3e4), ("k_t", 1e3), ("mu_p", 0.5),
+                                        ("k_rep", 1e-4)])
+def test_fix_adapt_reaches_every_coefficient_but_h_max(tmp_path, name, value):
+    # h_max sets the neighbour cut-off at run set-up: extract() does not hand it out
+    spheres = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(0.999, 0.0, 0.0), d=1.0)]
+    deck = sphere_commands(spheres, extra=[f"variable c equal {value!r}",
+                                           f"fix ad all adapt 1 pair lubcontact {name} * * v_c",
+                                           "run 1"])
+    rc, screen, _ = run_deck(deck, tmp_path)
+    if name == "h_max":
+        errors = [line for line in screen.splitlines() if line.startswith("ERROR")]
+        assert rc != 0 and errors, screen[-1500:]
+        assert "Fix adapt pair style" in errors[0] and "not supported" in errors[0], errors[0]
+    else:
+        assert rc == 0 and "ERROR" not in screen, screen[-1500:]
 
 
 def test_per_atom_energy_and_virial_add_up():

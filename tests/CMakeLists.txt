@@ -7,6 +7,10 @@ target_include_directories(lubcontact_unit_tests PRIVATE ${LUBCONTACT_SRC_DIR})
 # the library's instruction set, so that the batches are as wide as the pair loop's
 target_compile_options(lubcontact_unit_tests PRIVATE ${LUBCONTACT_ARCH_FLAGS} -fno-math-errno)
 target_link_libraries(lubcontact_unit_tests PRIVATE GTest::gtest_main)
+# the timestep estimate of one type pair, for the pytest tests to hold the printed one to
+add_executable(lubcontact_stable_timestep ${CMAKE_CURRENT_SOURCE_DIR}/tools/stable_timestep.cpp)
+target_include_directories(lubcontact_stable_timestep PRIVATE ${LUBCONTACT_SRC_DIR})
+target_compile_options(lubcontact_stable_timestep PRIVATE ${LUBCONTACT_ARCH_FLAGS})
 include(GoogleTest)
 gtest_discover_tests(lubcontact_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 

@@ -8,6 +8,7 @@
 #include "lubcontact_coefficients.h"
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
+#include "lubcontact_timestep.h"
 #include "pair_lubcontact_loop.h"
 
 #include "atom.h"
@@ -750,10 +751,9 @@ double PairLubContact::init_one(int i, int j)
 }
 
 /* ----------------------------------------------------------------------
-   Largest stable timestep of the explicit integration, from the stiffest
-   pair modes at h_min: normal (contact spring + squeeze) and tangential
-   (tangential spring + shear, with the rotations) of the lightest spheres
-   of each type pair, and the pump couple on their rotations.
+   Largest stable timestep of the explicit integration: the smallest over
+   the type pairs of LubContact::stable_timestep() (lubcontact_timestep.h)
+   of the lightest sphere of each type.
 ------------------------------------------------------------------------- */
 
 void PairLubContact::estimate_stable_timestep()
@@ -772,37 +772,22 @@ void PairLubContact::estimate_stable_timestep()
   }
   MPI_Allreduce(local, lightest, 2 * (ntypes + 1), MPI_DOUBLE, MPI_MIN, world);
 
+  const PairStep step = pass_settings();
   double dt_stable = INFINITY;
   int worst_i = 0, worst_j = 0;
   const char *worst_mode = "";
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       const double mi = lightest[i], mj = lightest[j];
-      const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
-      const PairCoefficients c = coefficients(i, j);
-      const double hm = pair_gap_length(c.hmin, ai, aj, gap_scale);
-      const Resistance res = pair_resistance(ai, aj, hm, lubrication, pump_form, series);
-      const double meff = mi * mj / (mi + mj);
-      const double six_pi_eta = 6.0 * PI * c.eta;
-      const double krep_stiffness = 1.25 * c.krep / (hm * hm * std::sqrt(std::sqrt(hm)));
-      // solid-sphere moments of inertia 0.4 m a^2: a tangential push at the
-      // surface moves it 3.5 times as far as the same push at the centre
-      const double mode_dt[3] = {
-          critical_timestep(meff, c.kn + krep_stiffness, six_pi_eta * res.squeeze),
-          critical_timestep(meff / 3.5, c.kt, six_pi_eta * res.shear),
-          critical_timestep(0.4 * (mi * ai * ai) * (mj * aj * aj) / (mi * ai * ai + mj * aj * aj),
-                            0.0, PI * c.eta * res.pump)};
-      const char *mode_names[3] = {"normal contact spring and squeeze lubrication",
-                                   "tangential spring and shear lubrication",
-                                   "pump lubrication of rotations"};
-      for (int m = 0; m < 3; m++)
-        if (mode_dt[m] < dt_stable) {
-          dt_stable = mode_dt[m];
-          worst_i = i;
-          worst_j = j;
-          worst_mode = mode_names[m];
-        }
+      const TimestepLimit limit = stable_timestep(mi, lightest[ntypes + 1 + i], mj,
+                                                  lightest[ntypes + 1 + j], coefficients(i, j), step);
+      if (limit.dt < dt_stable) {
+        dt_stable = limit.dt;
+        worst_i = i;
+        worst_j = j;
+        worst_mode = timestep_mode_name(limit.mode);
+      }
     }
   delete[] local;
   delete[] lightest;

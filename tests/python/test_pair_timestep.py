@@ -2,12 +2,11 @@
 when the timestep exceeds it, the error that stops an unstable run, and how
 LAMMPS errors reach Python.
 
-Estimate (docs/pair_lubcontact.rst): for each mode the critical step of a
-velocity-Verlet update of m x'' + c x' + k x = 0,
-    dt_c = 2 / (omega (sqrt(1 + zeta^2) + zeta)),  omega^2 = k/m, zeta = c/(2 m omega)
-(2/omega undamped, 2m/c damping only), for the normal (m_eff, k_n, 6 pi eta a_sq),
-tangential (m_eff/3.5, k_t, 6 pi eta a_sh) and rotational
-(I_eff, 0, pi eta pump) modes at h = h_min; the smallest is printed."""
+The estimate's physics (docs/pair_lubcontact.rst) is LubContact::stable_timestep()
+of lubcontact_timestep.h, held to the documented modes by the unit tests; here
+the printed estimate is held to what that function gives for the same
+spheres (through the build's lubcontact_stable_timestep), to how it must move
+with k_n and h_min, and to what runs past it do."""
 
 import math
 import os
@@ -17,7 +16,6 @@ import sys
 
 import pytest
 
-import reference as ref
 from conftest import (REPO, coeff_line, new_lammps, pack_suspension, place_spheres, run_deck,
                       shear_commands, sphere_commands, subprocess_env)
 
@@ -25,6 +23,7 @@ ESTIMATE = re.compile(r"pair lubcontact: estimated largest stable timestep (\S+)
                       r"\(limited by the (.+) of types (\d+) (\d+) at h_min\); timestep is (\S+)")
 WARNING = "exceeds the estimated largest stable timestep"
 ACCURACY_WARNING = "accuracy is lost well before stability"
+NORMAL = "normal contact spring and squeeze lubrication"
 
 
 def log_of(tmp_path, spheres, dt, runs=("run 0",), **kwargs):
@@ -44,67 +43,82 @@ def estimates(log):
             for m in ESTIMATE.finditer(log)]
 
 
-def critical(m, k, c):
-    if k <= 0:
-        return 2 * m / c if c > 0 else math.inf
-    omega = math.sqrt(k / m)
-    zeta = c / (2 * m * omega)
-    return 2 / (omega * (math.sqrt(1 + zeta * zeta) + zeta))
+def kernel_estimate(sphere_i, sphere_j, coeffs, **settings):
+    """(dt, mode) of LubContact::stable_timestep() for two spheres (dicts with
+    d and optional density, as sphere_commands takes them)."""
+    build = os.environ.get("LUBCONTACT_BUILD_DIR", os.path.join(REPO, "build"))
+    masses_radii = []
+    for s in (sphere_i, sphere_j):
+        masses_radii += [s.get("density", 1.0) * math.pi / 6 * s["d"] ** 3, 0.5 * s["d"]]
+    args = [repr(float(v)) for v in masses_radii + list(coeffs)]
+    for key, value in settings.items():
+        args += [key, value]
+    out = subprocess.run([os.path.join(build, "tests", "lubcontact_stable_timestep")] + args,
+                         capture_output=True, text=True, check=True).stdout
+    dt, mode = out.rstrip("\n").split("\t")
+    return float(dt), mode
 
 
 EQUAL = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(3.0, 0.0, 0.0), d=1.0)]
+KN = 20000.0
 
 
-def test_undamped_estimate_is_the_verlet_limit(tmp_path):
-    # eta = 0: the normal spring limits, omega dt < 2 with omega^2 = k_n / m_eff
-    kn = 20000.0
-    log = log_of(tmp_path, EQUAL, 1e-4,
-                 pair_coeff=coeff_line((0.0, 1e-3, 0.05, kn, 1000.0, 0.2, 0)))
-    (dt, mode, i, j), = estimates(log)
-    m_eff = 0.5 * math.pi / 6
-    assert dt == pytest.approx(2 / math.sqrt(kn / m_eff), rel=1e-3)
-    assert mode == "normal contact spring and squeeze lubrication" and (i, j) == (1, 1)
-    assert WARNING not in log
+def printed(tmp_path, coeffs, spheres=EQUAL, pair_style="pair_style lubcontact", dt=1e-5):
+    (found, mode, i, j), = estimates(log_of(tmp_path, spheres, dt, pair_style=pair_style,
+                                            pair_coeff=coeff_line(coeffs)))
+    assert (i, j) == (1, 1)
+    return found, mode
 
 
-@pytest.mark.parametrize("eta,k_rep", [(0.1, 0.0), (1.0, 0.0), (0.1, 1e-3)])
-def test_damped_estimate_follows_the_documented_modes(tmp_path, eta, k_rep):
-    a, h_min, kn, kt = 0.5, 1e-3, 20000.0, 20000.0 * 2 / 7
-    log = log_of(tmp_path, EQUAL, 1e-5,
-                 pair_coeff=coeff_line((eta, h_min, 0.05, kn, kt, 0.2, k_rep)))
-    (dt, mode, i, j), = estimates(log)
-    m = math.pi / 6
-    m_eff = m / 2
-    sq, sh, pu = ref.resistances(a, a, h_min)
-    inertia = 0.4 * m * a * a
-    modes = {
-        "normal contact spring and squeeze lubrication":
-            critical(m_eff, kn + 1.25 * k_rep * h_min**-2.25, 6 * math.pi * eta * sq),
-        "tangential spring and shear lubrication":
-            critical(m_eff / 3.5, kt, 6 * math.pi * eta * sh),
-        "pump lubrication of rotations": critical(inertia / 2, 0.0, math.pi * eta * pu),
-    }
-    limiting = min(modes, key=modes.get)
-    assert dt == pytest.approx(modes[limiting], rel=1e-3)
-    assert mode == limiting
+@pytest.mark.parametrize("coeffs,settings", [
+    ((0.0, 1e-3, 0.05, KN, 1000.0, 0.2, 0.0), {}),                      # springs only
+    ((0.1, 1e-3, 0.05, KN, KN * 2 / 7, 0.2, 0.0), {}),
+    ((1.0, 1e-3, 0.05, KN, KN * 2 / 7, 0.2, 0.0), {}),
+    ((0.1, 1e-3, 0.05, KN, KN * 2 / 7, 0.2, 1e-3), {}),                 # with repulsion
+    ((30.0, 1e-4, 0.05, KN, 50.0, 0.2, 0.0), {}),                       # damping limits
+    ((30.0, 1e-4, 0.05, KN, 50.0, 0.2, 0.0), {"lubrication": "squeeze"}),
+    ((1.0, 1e-3, 0.05, KN, KN * 2 / 7, 0.2, 0.0), {"gap_scale": "diameter"}),
+])
+def test_printed_estimate_is_the_kernels(tmp_path, coeffs, settings):
+    style = " ".join(["pair_style lubcontact"] + [f"{k} {v}" for k, v in settings.items()])
+    spheres = EQUAL if "gap_scale" not in settings else [dict(s, d=1.4) for s in EQUAL]
+    dt, mode = printed(tmp_path, coeffs, spheres, style)
+    expected, expected_mode = kernel_estimate(*spheres, coeffs, **settings)
+    assert dt == pytest.approx(expected, rel=5e-4)    # (printed to 4 digits)
+    assert mode == expected_mode
+
+
+def test_springs_only_estimate_falls_as_one_over_root_k_n(tmp_path):
+    # eta = 0: the normal spring's Verlet limit, omega dt < 2 with omega^2 = k_n / m_eff
+    dt = {kn: printed(tmp_path, (0.0, 1e-3, 0.05, kn, 100.0, 0.2, 0.0))[0]
+          for kn in (KN, 4 * KN)}
+    assert dt[4 * KN] == pytest.approx(0.5 * dt[KN], rel=1e-3)
+    # and h_min does not enter without damping or repulsion
+    assert printed(tmp_path, (0.0, 4e-3, 0.05, KN, 100.0, 0.2, 0.0))[0] == dt[KN]
+
+
+def test_damping_limited_estimate_grows_with_h_min(tmp_path):
+    # a viscous fluid: the squeeze damping, about 1/h_min, sets the step (about
+    # 2 m / c), so a wider h_min allows a longer one, by less than h_min grows
+    # (the logarithmic terms of the series)
+    found = {}
+    for h_min in (1e-4, 4e-4):
+        found[h_min], mode = printed(tmp_path, (30.0, h_min, 0.05, KN, 50.0, 0.2, 0.0))
+        assert mode == NORMAL
+    assert 2.0 < found[4e-4] / found[1e-4] < 4.0
 
 
 def test_estimate_at_the_pairs_h_min_with_gap_scale_diameter(tmp_path):
     # spheres of diameter 1.4: gap_scale diameter puts h_min at 1.4e-3, where
     # the squeeze damping is weaker, so the estimate is that of h_min 1.4e-3
-    a, eta, kn, kt = 0.7, 1.0, 20000.0, 20000.0 * 2 / 7
-    spheres = [dict(x=(0.0, 0.0, 0.0), d=2 * a), dict(x=(3.0, 0.0, 0.0), d=2 * a)]
-    coeffs = coeff_line((eta, 1e-3, 0.05, kn, kt, 0.2, 0.0))
-    found = {}
-    for scale in ("absolute", "diameter"):
-        log = log_of(tmp_path, spheres, 1e-5, pair_style=f"pair_style lubcontact gap_scale {scale}",
-                     pair_coeff=coeffs)
-        (found[scale], mode, _, _), = estimates(log)
-    m = math.pi / 6 * (2 * a) ** 3
-    sq, _, _ = ref.resistances(a, a, 1e-3 * 2 * a)
-    assert mode == "normal contact spring and squeeze lubrication"
-    assert found["diameter"] == pytest.approx(critical(m / 2, kn, 6 * math.pi * eta * sq), rel=1e-3)
-    assert found["diameter"] > 1.1 * found["absolute"]
+    coeffs = (1.0, 1e-3, 0.05, KN, KN * 2 / 7, 0.2, 0.0)
+    spheres = [dict(x=(0.0, 0.0, 0.0), d=1.4), dict(x=(3.0, 0.0, 0.0), d=1.4)]
+    found = {scale: printed(tmp_path, coeffs, spheres, f"pair_style lubcontact gap_scale {scale}")
+             for scale in ("absolute", "diameter")}
+    assert found["diameter"][1] == NORMAL
+    wider = coeffs[:1] + (1.4e-3,) + coeffs[2:]
+    assert found["diameter"][0] == pytest.approx(printed(tmp_path, wider, spheres)[0], rel=1e-12)
+    assert found["diameter"][0] > 1.1 * found["absolute"][0]
 
 
 def test_warning_when_the_timestep_exceeds_the_estimate(tmp_path):

@@ -1,8 +1,10 @@
 // Unit tests of critical_timestep() in lubcontact_kernels.h, including a check
 // against the actual explicit integrator LAMMPS uses (fix nve velocity Verlet,
-// with the damping force evaluated from the half-step velocity).
+// with the damping force evaluated from the half-step velocity), and of the
+// estimate of a type pair built on it, stable_timestep() of lubcontact_timestep.h.
 
 #include "lubcontact_kernels.h"
+#include "lubcontact_timestep.h"
 
 #include <gtest/gtest.h>
 
@@ -243,4 +245,109 @@ TEST(CriticalTimestep, MatchesMeasuredVerletBoundary)
   // and without a spring
   const double dtc0 = critical_timestep(m, 0.0, 3.0);
   EXPECT_NEAR(measured_stability_limit(m, 0.0, 3.0, dtc0) / dtc0, 1.0, 1e-8);
+}
+
+/* ------------------------------------------------------------------------ */
+/* the estimate of a type pair (docs/pair_lubcontact.rst)                    */
+
+namespace {
+
+PairStep settings(Lubrication level = Lubrication::Full, GapScale scale = GapScale::Absolute)
+{
+  return {level, PumpForm::Seed, Series::JeffreyOnishi, ShearVelocity::Surface, true,
+          {0.0, 0.0, 0.0}, 0.1, 1e-4, true, scale};
+}
+
+// eta h_min h_max k_n k_t mu_p k_rep
+PairCoefficients springs(double kn, double kt, double krep = 0.0)
+{
+  return {0.0, 1e-3, 0.05, kn, kt, 0.2, krep};
+}
+
+const double MI = 0.52, AI = 0.5, MJ = 1.43, AJ = 0.7;
+const double MEFF = MI * MJ / (MI + MJ);
+
+}    // namespace
+
+TEST(StableTimestep, SpringsOnlyIsTheNormalSpringsVerletLimit)
+{
+  const TimestepLimit limit = stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3), settings());
+  EXPECT_EQ(limit.mode, TimestepMode::Normal);
+  EXPECT_NEAR(limit.dt * std::sqrt(2e4 / MEFF) / 2.0, 1.0, 1e-14);
+  EXPECT_STREQ(timestep_mode_name(limit.mode), "normal contact spring and squeeze lubrication");
+}
+
+TEST(StableTimestep, AStiffTangentialSpringLimitsThroughTheSurfaceMass)
+{
+  // a push at the surface of a solid sphere moves it 3.5 times as far as at its centre
+  const double kt = 2e4;
+  const TimestepLimit limit = stable_timestep(MI, AI, MJ, AJ, springs(2e4, kt), settings());
+  EXPECT_EQ(limit.mode, TimestepMode::Tangential);
+  EXPECT_NEAR(limit.dt * std::sqrt(3.5 * kt / MEFF) / 2.0, 1.0, 1e-14);
+  EXPECT_STREQ(timestep_mode_name(limit.mode), "tangential spring and shear lubrication");
+  EXPECT_STREQ(timestep_mode_name(TimestepMode::Rotation), "pump lubrication of rotations");
+}
+
+TEST(StableTimestep, TheRepulsionStiffensTheNormalMode)
+{
+  // the stiffness is -dF/dh of the repulsion at h_min, here by central differences
+  const double krep = 1e-3, h = 1e-3, eps = 1e-9;
+  const double stiffness =
+      (repulsion_force(krep, h - eps) - repulsion_force(krep, h + eps)) / (2 * eps);
+  const TimestepLimit limit =
+      stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3, krep), settings());
+  EXPECT_EQ(limit.mode, TimestepMode::Normal);
+  EXPECT_NEAR(limit.dt * std::sqrt((2e4 + stiffness) / MEFF) / 2.0, 1.0, 1e-6);
+  EXPECT_LT(limit.dt, stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3), settings()).dt);
+}
+
+TEST(StableTimestep, AViscousFluidLimitsThroughTheSqueezeDamping)
+{
+  PairCoefficients c = springs(2e4, 50.0);
+  c.eta = 30.0;
+  c.hmin = 1e-4;
+  const TimestepLimit limit = stable_timestep(MI, AI, MJ, AJ, c, settings());
+  EXPECT_EQ(limit.mode, TimestepMode::Normal);
+  // heavily damped: just below 2 m / c
+  const double damping = 6.0 * PI * c.eta *
+      pair_resistance(AI, AJ, c.hmin, Lubrication::Full, PumpForm::Seed, Series::JeffreyOnishi)
+          .squeeze;
+  EXPECT_LT(limit.dt, 2.0 * MEFF / damping);
+  EXPECT_GT(limit.dt, 0.99 * 2.0 * MEFF / damping);
+  // a wider h_min, weaker damping, a longer step
+  c.hmin = 4e-4;
+  EXPECT_GT(stable_timestep(MI, AI, MJ, AJ, c, settings()).dt, 2.0 * limit.dt);
+}
+
+TEST(StableTimestep, WithoutLubricationTheViscosityDoesNotEnter)
+{
+  PairCoefficients c = springs(2e4, 1e3);
+  const double dry = stable_timestep(MI, AI, MJ, AJ, c, settings(Lubrication::None)).dt;
+  c.eta = 30.0;
+  EXPECT_EQ(stable_timestep(MI, AI, MJ, AJ, c, settings(Lubrication::None)).dt, dry);
+  EXPECT_LT(stable_timestep(MI, AI, MJ, AJ, c, settings(Lubrication::Squeeze)).dt, dry);
+}
+
+TEST(StableTimestep, TheSameFromEitherSphere)
+{
+  PairCoefficients c = springs(2e4, 5e3, 1e-4);
+  c.eta = 1.0;
+  for (Lubrication level : {Lubrication::None, Lubrication::Squeeze, Lubrication::Full}) {
+    const TimestepLimit ij = stable_timestep(MI, AI, MJ, AJ, c, settings(level));
+    const TimestepLimit ji = stable_timestep(MJ, AJ, MI, AI, c, settings(level));
+    EXPECT_NEAR(ij.dt / ji.dt, 1.0, 1e-14);
+    EXPECT_EQ(ij.mode, ji.mode);
+  }
+}
+
+TEST(StableTimestep, GapScaleDiameterTakesThePairsHmin)
+{
+  PairCoefficients c = springs(2e4, 5e3, 1e-4);
+  c.eta = 1.0;
+  const TimestepLimit scaled =
+      stable_timestep(MI, AI, MJ, AJ, c, settings(Lubrication::Full, GapScale::PairDiameter));
+  c.hmin *= 4.0 * AI * AJ / (AI + AJ);
+  const TimestepLimit absolute = stable_timestep(MI, AI, MJ, AJ, c, settings());
+  EXPECT_NEAR(scaled.dt / absolute.dt, 1.0, 1e-14);
+  EXPECT_EQ(scaled.mode, absolute.mode);
 }

@@ -50,6 +50,27 @@ inline double pair_gap_length(double value, double ai, double aj, GapScale scale
   return scale == GapScale::Absolute ? value : value * 4.0 * ai * aj / (ai + aj);
 }
 
+// The centre distance at and beyond which a pair feels nothing (the
+// neighbour cut-off): a_i + a_j + its h_max, from the pair_coeff value.
+inline double pair_cutoff(double hmax_value, double ai, double aj, GapScale scale)
+{
+  return ai + aj + pair_gap_length(hmax_value, ai, aj, scale);
+}
+
+/* Which of the regimes of pair_forces() a pair at squared centre distance
+   rsq is in: touching (h < 0), within h_min (the resistances and the
+   repulsion of h_min), within h_max, or beyond the cut-off, from the
+   pair_coeff values of h_min and h_max.  By squared distances, as the
+   pair style orders its neighbours by it after each rebuild.            */
+enum GapKind : int { TOUCHING = 0, WITHIN_HMIN = 1, WITHIN_HMAX = 2, BEYOND = 3 };
+inline int gap_kind(double rsq, double ai, double aj, double hmin_value, double hmax_value,
+                    GapScale scale)
+{
+  const double radsum = ai + aj, near = radsum + pair_gap_length(hmin_value, ai, aj, scale),
+               far = pair_cutoff(hmax_value, ai, aj, scale);
+  return (rsq >= radsum * radsum) + (rsq > near * near) + (rsq >= far * far);
+}
+
 static constexpr double PI = 3.14159265358979323846;
 
 /* ---- the vocabulary, for T = double (lubcontact_batch.h: T = Batch) ---- */

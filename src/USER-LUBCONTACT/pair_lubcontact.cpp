@@ -190,14 +190,11 @@ void PairLubContact::order_neighbours_by_kind()
     bool in_order = true;
     for (int jj = 0, previous = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const LubContact::PairCoefficients &c = model_row[type[j]].coeff;
+      const PairCoefficients &c = model_row[type[j]].coeff;
       const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
                    dz = x[3 * i + 2] - x[3 * j + 2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      const double radsum = radius[i] + radius[j], near = radsum + c.hmin,
-                   far = radsum + c.hmax;
-      // 0 touching, 1 within h_min, 2 within h_max, 3 beyond
-      const int kind = (rsq >= radsum * radsum) + (rsq > near * near) + (rsq >= far * far);
+      const int kind = LubContact::gap_kind(rsq, radius[i], radius[j], c.hmin, c.hmax, gap_scale);
       kind_of_neighbour[jj] = kind;
       counts[kind]++;
       in_order = in_order && kind >= previous;
@@ -745,9 +742,8 @@ double PairLubContact::init_one(int i, int j)
     values[k] = type_coeff[k][i][j];
   }
   set_coeff(j, i, values);
-  return maxrad_type[i] + maxrad_type[j] +
-      LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], maxrad_type[i], maxrad_type[j],
-                                  gap_scale);
+  return LubContact::pair_cutoff(type_coeff[C_HMAX][i][j], maxrad_type[i], maxrad_type[j],
+                                 gap_scale);
 }
 
 /* ----------------------------------------------------------------------
@@ -983,19 +979,18 @@ double PairLubContact::memory_usage()
 double PairLubContact::atom2cut(int i)
 {
   const double ai = atom->radius[i];
-  double cut_hmax = 0.0;
+  double cut = 0.0;
   for (int t = 1; t <= atom->ntypes; t++)
-    cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][atom->type[i]][t],
-                                                         ai, ai, gap_scale));
-  return 2.0 * ai + cut_hmax;
+    cut = MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][atom->type[i]][t], ai, ai,
+                                           gap_scale));
+  return cut;
 }
 
 double PairLubContact::radii2cut(double r1, double r2)
 {
-  double cut_hmax = 0.0;
+  double cut = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = 1; j <= atom->ntypes; j++)
-      cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], r1, r2,
-                                                           gap_scale));
-  return r1 + r2 + cut_hmax;
+      cut = MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][i][j], r1, r2, gap_scale));
+  return cut;
 }

@@ -80,8 +80,8 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
       PairState<double> pair;
       pair.del = xi - Vec3::load(&x[j3]);
       pair.rsq = dot(pair.del, pair.del);
-      const double cut = ai + aj +
-          (touching_only ? 0.0 : pair_gap_length(model.coeff.hmax, ai, aj, step.gap_scale));
+      const double cut =
+          touching_only ? ai + aj : pair_cutoff(model.coeff.hmax, ai, aj, step.gap_scale);
       if (pair.rsq >= cut * cut) {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;

@@ -272,6 +272,45 @@ TEST(PairForces, GapScaleDiameterIsTheAbsoluteModelAtScaledLengths)
   }
 }
 
+// gap_kind(), by which the pair style orders its neighbours, tells apart the
+// regimes pair_forces() takes, at the pair's gap lengths in both gap scales.
+TEST(GapKind, TheRegimesOfPairForcesInBothGapScales)
+{
+  const double ai = 0.3, aj = 0.35;    // d_ij 0.646: the scaled lengths differ
+  PairCoefficients c = BASE;
+  c.krep = 1e-6;
+  std::mt19937 gen(5);
+  for (const GapScale scale : {GapScale::Absolute, GapScale::PairDiameter}) {
+    const PairStep step = step_of(Lubrication::Full, PumpForm::Seed, false, Series::JeffreyOnishi,
+                                  ShearVelocity::Surface, true, scale);
+    const PairModel m = model_of(c, ai, aj, step);
+    const double at_hmin = repulsion_force(c.krep, m.hmin);
+    int count[4] = {0, 0, 0, 0};
+    for (int trial = 0; trial < 2000; trial++) {
+      RandomPair p = random_pair(gen, ai, aj);
+      const Vec3 n = (1.0 / std::sqrt(dot(p.del, p.del))) * p.del;
+      // h in [-0.01, 1.2 h_max], h_min's neighbourhood sampled finely
+      const double h = (trial % 2)
+          ? std::uniform_real_distribution<double>(-0.01, 1.2 * m.hmax)(gen)
+          : std::uniform_real_distribution<double>(0.0, 3.0 * m.hmin)(gen);
+      p.del = (ai + aj + h) * n;
+      const double rsq = dot(p.del, p.del);
+      const int kind = gap_kind(rsq, ai, aj, c.hmin, c.hmax, scale);
+      const PairResult<double> got = pair_forces(p.state(), m, step);
+      EXPECT_EQ(kind == TOUCHING, static_cast<bool>(got.contact)) << trial << " h " << h;
+      EXPECT_EQ(kind <= WITHIN_HMIN, got.frep == at_hmin) << trial << " h " << h;
+      EXPECT_EQ(kind == BEYOND, got.h >= m.hmax) << trial << " h " << h;
+      count[kind]++;
+    }
+    for (int k = 0; k < 4; k++) EXPECT_GT(count[k], 100) << k;
+  }
+  // between the scaled h_min (0.646e-3) and the absolute one: within h_max
+  // in the scale diameter, within h_min in the absolute one
+  const double rsq = (ai + aj + 0.8e-3) * (ai + aj + 0.8e-3);
+  EXPECT_EQ(gap_kind(rsq, ai, aj, c.hmin, c.hmax, GapScale::PairDiameter), WITHIN_HMAX);
+  EXPECT_EQ(gap_kind(rsq, ai, aj, c.hmin, c.hmax, GapScale::Absolute), WITHIN_HMIN);
+}
+
 // legacy_spin_offset: lubricate/poly adds half the tilt rate where minus the
 // flow's spin belongs, so for xy shear at rate g in a box of height L_y the
 // spins are offset by g (L_y - 1) / 2 about z.

@@ -8,6 +8,7 @@
 #include "domain.h"
 #include "error.h"
 #include "lubcontact_checks.h"
+#include "lubcontact_flow.h"
 #include "memory.h"
 #include "update.h"
 
@@ -74,19 +75,17 @@ void ComputeLubContactStress::observe(const LubContactPairRecord &p)
 // profile of a deforming box (as compute temp/deform takes it off).
 void ComputeLubContactStress::kinetic_virial(double *w)
 {
+  using LubContact::Vec3;
   double **x = atom->x, **v = atom->v;
   double *rmass = atom->rmass;
   int *mask = atom->mask;
-  const double *h_rate = domain->h_rate, *h_ratelo = domain->h_ratelo;
+  const LubContact::ImposedFlow flow =
+      LubContact::streaming_flow(domain->h_inv, domain->h_rate, domain->boxlo, domain->h_ratelo);
   double local[6] = {0, 0, 0, 0, 0, 0};
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    double lamda[3];
-    domain->x2lamda(x[i], lamda);
-    const double stream[3] = {h_rate[0] * lamda[0] + h_rate[5] * lamda[1] + h_rate[4] * lamda[2] + h_ratelo[0],
-                              h_rate[1] * lamda[1] + h_rate[3] * lamda[2] + h_ratelo[1],
-                              h_rate[2] * lamda[2] + h_ratelo[2]};
-    const double vp[3] = {v[i][0] - stream[0], v[i][1] - stream[1], v[i][2] - stream[2]};
+    double vp[3];
+    LubContact::store3(vp, Vec3::load(v[i]) - LubContact::flow_velocity(flow, Vec3::load(x[i])));
     for (int m = 0; m < 6; m++) local[m] += rmass[i] * vp[VOIGT_ROW[m]] * vp[VOIGT_COL[m]];
   }
   MPI_Allreduce(local, w, 6, MPI_DOUBLE, MPI_SUM, world);

@@ -218,7 +218,7 @@ void FixLubContactDrag::post_force(int /*vflag*/)
   using LubContact::Vec3;
   const Vec3 lower{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
   const LubContact::ImposedFlow flow = (origin == Origin::Lower)
-      ? LubContact::box_flow(domain->h_inv, domain->h_rate, lower, Vec3::load(domain->h_ratelo))
+      ? LubContact::streaming_flow(domain->h_inv, domain->h_rate, domain->boxlo, domain->h_ratelo)
       : LubContact::box_flow(domain->h_inv, domain->h_rate,
                              lower + 0.5 * Vec3{h[0] + h[5] + h[4], h[1] + h[3], h[2]},
                              Vec3{0.0, 0.0, 0.0});

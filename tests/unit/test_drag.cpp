@@ -1,5 +1,6 @@
-// Unit tests of the drag physics in lubcontact_drag.h: the imposed flow of a
-// deforming box, its spin, and the Stokes drag of one sphere.
+// Unit tests of the drag physics in lubcontact_drag.h and of the imposed flow
+// of a deforming box in lubcontact_flow.h (with its spin, and as LAMMPS's
+// streaming velocity), and the Stokes drag of one sphere.
 
 #include "lubcontact_drag.h"
 
@@ -38,6 +39,34 @@ double gradient(const ImposedFlow &flow, int a, int b)
 }
 
 }    // namespace
+
+// LAMMPS's streaming velocity of a point x of a deforming box, written as
+// compute temp/deform writes it: in the box's fractional coordinates
+// lamda = H^-1 (x - boxlo), Hdot lamda + h_ratelo.
+TEST(StreamingFlow, IsLammpsStreamingVelocityInFractionalCoordinates)
+{
+  const double h[6] = {5.0, 7.0, 6.0, -1.2, 0.8, 2.5};
+  const double h_rate[6] = {0.01, -0.02, 0.03, 0.4, -0.25, 0.7};
+  const double boxlo[3] = {-2.0, 1.0, 0.5};
+  const double h_ratelo[3] = {-0.3, 0.2, 0.1};
+  double h_inv[6];
+  box_inverse(h, h_inv);
+  const ImposedFlow flow = streaming_flow(h_inv, h_rate, boxlo, h_ratelo);
+  for (const Vec3 &x : {Vec3{0.0, 0.0, 0.0}, Vec3{4.0, 3.0, -1.0}, Vec3{-6.5, 9.0, 12.0}}) {
+    const double d[3] = {x.x - boxlo[0], x.y - boxlo[1], x.z - boxlo[2]};
+    const double lamda[3] = {h_inv[0] * d[0] + h_inv[5] * d[1] + h_inv[4] * d[2],
+                             h_inv[1] * d[1] + h_inv[3] * d[2], h_inv[2] * d[2]};
+    const double stream[3] = {
+        h_rate[0] * lamda[0] + h_rate[5] * lamda[1] + h_rate[4] * lamda[2] + h_ratelo[0],
+        h_rate[1] * lamda[1] + h_rate[3] * lamda[2] + h_ratelo[1],
+        h_rate[2] * lamda[2] + h_ratelo[2]};
+    const Vec3 u = flow_velocity(flow, x);
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(component(u, k), stream[k], 1e-14) << k;
+  }
+  // at the lower corner, the corner's own rate
+  const Vec3 at_lo = flow_velocity(flow, Vec3::load(boxlo));
+  for (int k = 0; k < 3; k++) EXPECT_EQ(component(at_lo, k), h_ratelo[k]);
+}
 
 TEST(BoxFlow, SimpleShearOfATiltedBox)
 {

@@ -132,6 +132,7 @@ void PairLubContact::compute(int eflag, int vflag)
     if (observer->begin_pass(update->ntimestep, update->setupflag != 0))
       active_observers.push_back(observer);
 
+  check_changed_coefficients();
   const int ntypes1 = atom->ntypes + 1;
   const LubContact::PairStep step = pass_settings();
   models.resize(ntypes1 * ntypes1);
@@ -495,6 +496,22 @@ std::string PairLubContact::coefficients_problem(const PairCoefficients &c)
                        LubContact::coefficient_name(&PairCoefficients::hmin), c.hmin,
                        LubContact::coefficient_name(&PairCoefficients::hmax), c.hmax);
   return "";
+}
+
+// pair_coeff checked the coefficients; fix adapt (or another writer through
+// extract()) may have changed them since: each pass checks them again.
+void PairLubContact::check_changed_coefficients()
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      const PairCoefficients c = coefficients(i, j);
+      if (LubContact::coefficients_valid(c)) continue;
+      error->all(FLERR,
+                 "pair lubcontact: at step {}, type pair {} {}: {}; a command has changed it "
+                 "since pair_coeff (fix adapt, or another writer through the pair style's "
+                 "extract()): keep it in range",
+                 update->ntimestep, i, j, coefficients_problem(c));
+    }
 }
 
 /* Named parameter set from a parameter file: lines of a name and the

@@ -149,6 +149,7 @@ class PairLubContact : public Pair {
   void set_coeff(int i, int j, const double *values);
   void check_coefficients(const double *values, const std::string &where);
   static std::string coefficients_problem(const LubContact::PairCoefficients &c);
+  void check_changed_coefficients();
   std::string read_parameter_file(const char *file, const char *name, double *values);
   std::string scan_parameter_file(const char *file, const char *name, double *values,
                                   int &set_line);

@@ -70,6 +70,13 @@ def drag(args, *before):
     return deck(extra=list(before) + [f"fix drag all lubcontact/drag {args}"], run="run 1")
 
 
+def adapt(name, formula, reset="no", every=1):
+    """fix adapt of a coefficient of pair lubcontact, as an equal-style formula, for 3 steps."""
+    return deck(extra=[f"variable c equal {formula}",
+                       f"fix ad all adapt {every} pair lubcontact {name} * * v_c reset {reset}"],
+                run="run 3")
+
+
 def with_commands(*commands):
     return deck(extra=list(commands))
 
@@ -93,6 +100,8 @@ FD = "fix lubcontact/drag"
 FILE = f"{PC}: file bad.lubcontact"
 COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
+CHANGED = ("a command has changed it since pair_coeff (fix adapt, or another writer through the "
+           "pair style's extract()): keep it in range")
 
 CASES = [
     # ---- pair_style: every keyword's values
@@ -280,6 +289,15 @@ CASES = [
     ("drag unknown", drag("drag 2"),
      f"{FD}: unknown keyword drag (expected eta, scale, rotation or origin)"),
 
+    # ---- during a run: fix adapt drives a coefficient out of its range
+    ("adapt k_n negative", adapt("k_n", "20000-30000*step"),
+     f"pair lubcontact: at step 1, type pair 1 1: k_n must be > 0, got -10000; {CHANGED}"),
+    ("adapt h_min to h_max", adapt("h_min", "0.001+0.049*step"),
+     f"pair lubcontact: at step 1, type pair 1 1: h_min (0.05) must be smaller than h_max "
+     f"(0.05); {CHANGED}"),
+    ("adapt mu_p negative", adapt("mu_p", "0.25-0.25*step", reset="yes", every=2),
+     f"pair lubcontact: at step 2, type pair 1 1: mu_p must be >= 0, got -0.25; {CHANGED}"),
+
     # ---- at run set-up
     ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
      remap_error("x")),
@@ -298,7 +316,7 @@ CASES = [
 # a sample also run on 2 ranks, of each kind of error there is
 ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
                 "micro pdf h_lo -1e400", "deform remap x", "initial overlap", "drag eta 1e400",
-                "drag scale variable -1"]
+                "drag scale variable -1", "adapt k_n negative"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
@@ -323,7 +341,7 @@ def test_bad_input_stops_with_its_message(tmp_path, case_deck, text):
 
 @pytest.mark.ranks
 @pytest.mark.parametrize("case_deck, text", [c[1:] for c in CASES if c[0] in ON_TWO_RANKS],
-                         ids=ON_TWO_RANKS)
+                         ids=[c[0] for c in CASES if c[0] in ON_TWO_RANKS])
 def test_bad_input_on_two_ranks(tmp_path, case_deck, text):
     assert error_of(tmp_path, case_deck, nprocs=2) == text
 

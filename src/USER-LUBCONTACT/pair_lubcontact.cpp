@@ -15,6 +15,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "fix_deform.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -684,7 +685,47 @@ void PairLubContact::init_style()
 void PairLubContact::setup()
 {
   if (!history_checked) warn_if_no_history();
+  if (update->whichflag == 1) warn_of_integrators_without_rotation();
   if (estimate_flag) estimate_stable_timestep();
+}
+
+// The integrators of positions only (fix nve, nvt, npt, nph and their
+// variants, nvt/sllod, ...): every time-integrating fix style but those for
+// spheres, rigid bodies and prescribed motion.
+static bool integrates_no_rotation(const std::string &style)
+{
+  for (const char *rotating : {"sphere", "rigid", "move"})
+    if (style.find(rotating) != std::string::npos) return false;
+  return true;
+}
+
+// Such an integrator ignores the torques of the style, if it makes any
+// (shear and pump lubrication, or friction): said once per fix.
+void PairLubContact::warn_of_integrators_without_rotation()
+{
+  bool torques = false;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      const PairCoefficients c = coefficients(i, j);
+      torques = torques || (lubrication == Lubrication::Full && c.eta > 0.0) ||
+          (c.kt > 0.0 && c.mu > 0.0);
+    }
+  if (!torques) return;
+  for (int k = 0; k < modify->nfix; k++) {
+    const Fix *fix = modify->fix[k];
+    if (!fix->time_integrate || !integrates_no_rotation(fix->style)) continue;
+    bool warned = false;
+    for (const std::string &id : rotation_warned) warned = warned || id == fix->id;
+    if (warned) continue;
+    rotation_warned.push_back(fix->id);
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "pair lubcontact: fix {} ({}) integrates the positions but not the "
+                     "rotations, so it ignores the torques of the shear and pump lubrication and "
+                     "of the tangential contacts: use fix nve/sphere (or another sphere "
+                     "integrator) to integrate both",
+                     fix->id, fix->style);
+  }
 }
 
 // At the first run set-up (lists and histories are in place): touching pairs

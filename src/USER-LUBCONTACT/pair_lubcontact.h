@@ -156,6 +156,8 @@ class PairLubContact : public Pair {
   void estimate_stable_timestep();
   void check_hmax_against_radii();
   void warn_if_no_history();
+  void warn_of_integrators_without_rotation();
+  std::vector<std::string> rotation_warned;    // the IDs of the fixes it has warned of
   const double *find_history(int i, int j) const;
   // stop: as the integration gone unstable, or at run set-up as bad input (input_fix: what to do)
   [[noreturn]] void unstable(const char *what, int i, int j, double h, const char *input_fix);

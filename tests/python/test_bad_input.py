@@ -1,6 +1,8 @@
 """Bad input of every style, one table row per case: each deck must stop
 through LAMMPS's error path (exit code 1, no signal, no C++ exception, no
-hang) with exactly the error text of its row.
+hang) with exactly the error text of its row, or, where LAMMPS would only
+warn (a row's text made Warns(...)), run to its end and give exactly that
+warning, once.
 
 A row is (id, deck, error text); a deck is built by one of the helpers
 below from a valid deck with one thing changed.  Another command's rows need
@@ -25,6 +27,10 @@ SPHERES = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)]
 NAMES = ["eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"]
 
 Deck = collections.namedtuple("Deck", "lines files")    # files: name -> text, written first
+
+
+class Warns(str):
+    """The expected text of a row that warns (and runs on) instead of stopping."""
 
 
 def deck(pair_style="pair_style lubcontact", pair_coeff=None, extra=(), spheres=SPHERES,
@@ -77,6 +83,13 @@ def adapt(name, formula, reset="no", every=1):
                 run="run 3")
 
 
+def integrate(fix, pair_style="pair_style lubcontact", coeffs=None):
+    """Two runs with the time-integration fix given, of a box stretched along x."""
+    return deck(pair_style=pair_style, pair_coeff=coeffs,
+                extra=["timestep 1e-4", f"fix I all {fix}",
+                       "fix D all deform 1 x erate 0.01 remap v", "run 1"], run="run 1")
+
+
 def with_commands(*commands):
     return deck(extra=list(commands))
 
@@ -100,6 +113,9 @@ FD = "fix lubcontact/drag"
 FILE = f"{PC}: file bad.lubcontact"
 COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
+NO_ROTATION = ("pair lubcontact: fix I ({}) integrates the positions but not the rotations, so "
+               "it ignores the torques of the shear and pump lubrication and of the tangential "
+               "contacts: use fix nve/sphere (or another sphere integrator) to integrate both")
 CHANGED = ("a command has changed it since pair_coeff (fix adapt, or another writer through the "
            "pair style's extract()): keep it in range")
 
@@ -298,6 +314,14 @@ CASES = [
     ("adapt mu_p negative", adapt("mu_p", "0.25-0.25*step", reset="yes", every=2),
      f"pair lubcontact: at step 2, type pair 1 1: mu_p must be >= 0, got -0.25; {CHANGED}"),
 
+    # ---- time integration that ignores the torques
+    ("fix nve", integrate("nve"), Warns(NO_ROTATION.format("nve"))),
+    ("fix nvt/sllod", integrate("nvt/sllod temp 1.0 1.0 0.1"),
+     Warns(NO_ROTATION.format("nvt/sllod"))),
+    ("fix nve/limit, friction only", integrate("nve/limit 0.01", "pair_style lubcontact "
+                                               "lubrication squeeze"),
+     Warns(NO_ROTATION.format("nve/limit"))),
+
     # ---- at run set-up
     ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
      remap_error("x")),
@@ -319,6 +343,7 @@ ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file d
                 "drag scale variable -1", "adapt k_n negative"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
+WARNING_LINE = re.compile(r"^WARNING: (.*) \([^()]*:\d+\)$")
 
 
 def error_of(tmp_path, case_deck, nprocs=1):
@@ -334,9 +359,33 @@ def error_of(tmp_path, case_deck, nprocs=1):
     return errors.pop()
 
 
+def warnings_of(tmp_path, case_deck):
+    """The deck's warning texts; asserts it ran to its end."""
+    rc, screen, log = run_case(tmp_path, case_deck)
+    assert rc == 0 and "ERROR" not in screen, screen[-2000:]
+    return [m.group(1) for m in map(WARNING_LINE.match, screen.splitlines()) if m]
+
+
 @pytest.mark.parametrize("case_deck, text", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_bad_input_stops_with_its_message(tmp_path, case_deck, text):
-    assert error_of(tmp_path, case_deck) == text
+    if isinstance(text, Warns):
+        assert warnings_of(tmp_path, case_deck).count(text) == 1
+    else:
+        assert error_of(tmp_path, case_deck) == text
+
+
+@pytest.mark.parametrize("case_deck", [
+    integrate("nve/sphere"),
+    integrate("nvt/sphere temp 1.0 1.0 0.1"),
+    integrate("move linear 0.0 0.0 0.0"),    # prescribed motion: no torque matters
+    # nothing makes a torque: no shear lubrication (squeeze only) and no friction
+    integrate("nve", "pair_style lubcontact lubrication squeeze",
+              "pair_coeff * * 0.1 0.001 0.05 20000.0 5714.285714 0.0 0.0"),
+    integrate("nve", "pair_style lubcontact lubrication none",
+              "pair_coeff * * 0.1 0.001 0.05 20000.0 0.0 0.2 0.0"),
+], ids=["nve/sphere", "nvt/sphere", "move", "squeeze frictionless", "no tangential spring"])
+def test_no_rotation_warning_where_rotations_are_integrated_or_torque_free(tmp_path, case_deck):
+    assert not [w for w in warnings_of(tmp_path, case_deck) if "not the rotations" in w]
 
 
 @pytest.mark.ranks

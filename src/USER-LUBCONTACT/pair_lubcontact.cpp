@@ -545,15 +545,52 @@ std::string PairLubContact::read_parameter_file(const char *file, const char *na
   return fmt::format("{}: file {} line {}", PAIR_COEFF, file, set_line);
 }
 
+static bool readable(const std::string &path)
+{
+  FILE *fp = fopen(path.c_str(), "r");
+  if (fp) fclose(fp);
+  return fp != nullptr;
+}
+
+/* A parameter file: as given (relative to the working directory), else, when
+   LAMMPS_POTENTIALS is set, its name (without the directories) in each of
+   the directories that variable lists, separated by ':'.  The package looks
+   itself, as not every LAMMPS build's utils::get_potential_file_path() does
+   (Debian's looks in its own potentials folder).  Returns "" when none is
+   readable, saying in tried where it looked.                              */
+static std::string find_parameter_file(const std::string &file, std::string &tried)
+{
+  if (readable(file)) return file;
+  tried = "looked for as given";
+  const char *dirs = getenv("LAMMPS_POTENTIALS");
+  if (!dirs || !*dirs) {
+    tried += "; LAMMPS_POTENTIALS, whose directories are looked in next, is not set";
+    return "";
+  }
+  const std::string name = file.substr(file.rfind('/') + 1);    // (npos + 1 = 0)
+  tried += ", then as " + name + " in LAMMPS_POTENTIALS:";
+  const std::string list = dirs;
+  for (size_t start = 0; start <= list.size();) {
+    size_t end = list.find(':', start);
+    if (end == std::string::npos) end = list.size();
+    const std::string dir = list.substr(start, end - start);
+    start = end + 1;
+    if (dir.empty()) continue;
+    const std::string path = (dir.back() == '/' ? dir : dir + "/") + name;
+    if (readable(path)) return path;
+    tried += " " + path;
+  }
+  return "";
+}
+
 // Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
-// in values and its line number in set_line.
+// in values and its line number in set_line (and the file it came from in the log).
 std::string PairLubContact::scan_parameter_file(const char *file, const char *name,
                                                 double *values, int &set_line)
 {
-  const std::string path = utils::get_potential_file_path(file);
-  if (path.empty())
-    return fmt::format("cannot find parameter file {} (looked for in the current directory, "
-                       "then in the directory named by LAMMPS_POTENTIALS)", file);
+  std::string tried;
+  const std::string path = find_parameter_file(file, tried);
+  if (path.empty()) return fmt::format("cannot find parameter file {} ({})", file, tried);
   const std::string units = utils::get_potential_units(path, "lubcontact");
   if (!units.empty() && units != update->unit_style)
     return fmt::format("parameter file {} is for units {}, but units {} are in use", file, units,
@@ -605,6 +642,9 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
   fclose(fp);
   if (problem.empty() && set_line == 0)
     problem = fmt::format("no parameter set named {} in file {}", name, file);
+  if (problem.empty())
+    utils::logmesg(lmp, "pair lubcontact: parameter set {} from {} line {}\n", name, path,
+                   set_line);
   return problem;
 }
 

@@ -94,6 +94,12 @@ def with_commands(*commands):
     return deck(extra=list(commands))
 
 
+@pytest.fixture(autouse=True)
+def no_potentials_directory(monkeypatch):
+    # a parameter file not found names the directories of LAMMPS_POTENTIALS
+    monkeypatch.delenv("LAMMPS_POTENTIALS", raising=False)
+
+
 def run_case(tmp_path, case_deck, nprocs=1):
     for name, text in case_deck.files.items():
         (tmp_path / name).write_text(text)
@@ -224,8 +230,8 @@ CASES = [
     ("file no such set", param_file(BASE_LINE, name="hmin_7"),
      f"{PC}: no parameter set named hmin_7 in file bad.lubcontact"),
     ("file missing", deck(pair_coeff="pair_coeff * * nosuch.lubcontact base"),
-     f"{PC}: cannot find parameter file nosuch.lubcontact (looked for in the current "
-     "directory, then in the directory named by LAMMPS_POTENTIALS)"),
+     f"{PC}: cannot find parameter file nosuch.lubcontact (looked for as given; "
+     "LAMMPS_POTENTIALS, whose directories are looked in next, is not set)"),
 
     # ---- compute lubcontact/micro
     ("micro fc_min -1", micro("fc_min -1"), f"{CM}: fc_min must be >= 0, got -1"),

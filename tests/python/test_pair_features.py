@@ -1,14 +1,18 @@
 """Documented pair-style features around the force law (docs/pair_lubcontact.rst):
-mixing of unset type pairs, fix adapt through extract(), per-atom energy and
+mixing of unset type pairs, fix adapt through extract(), parameter files found
+through LAMMPS_POTENTIALS, per-atom energy and
 virial, and the 'force' and 'eng' values of compute pair/local."""
 
 import math
+import os
+import re
 
 import numpy as np
 import pytest
 
 import reference as ref
-from conftest import coeff_line, new_lammps, per_atom, place_spheres, run_deck, sphere_commands
+from conftest import (POTENTIALS, coeff_line, new_lammps, per_atom, place_spheres, run_deck,
+                      sphere_commands)
 
 DT = 1e-3
 XJ = np.array([0.2, -0.1, 0.05])
@@ -111,6 +115,47 @@ def test_fix_adapt_reaches_every_coefficient_but_h_max(tmp_path, name, value):
         assert "Fix adapt pair style" in errors[0] and "not supported" in errors[0], errors[0]
     else:
         assert rc == 0 and "ERROR" not in screen, screen[-1500:]
+
+
+def set_line(name="base", file="ness_sun.lubcontact"):
+    return sphere_commands(SPHERES_APART, pair_coeff=f"pair_coeff * * {file} {name}") + ["run 0"]
+
+
+SPHERES_APART = [dict(x=(0.0, 0.0, 0.0), d=1.0), dict(x=(1.01, 0.0, 0.0), d=1.0)]
+
+
+@pytest.mark.parametrize("dirs,file", [
+    ("{p}", "ness_sun.lubcontact"),
+    ("/nonexistent:{p}/", "ness_sun.lubcontact"),
+    ("{p}", "not/here/ness_sun.lubcontact"),    # by its name, as LAMMPS looks
+])
+def test_parameter_file_is_found_through_lammps_potentials(tmp_path, monkeypatch, dirs, file):
+    # run where the file is not: the package looks in LAMMPS_POTENTIALS itself
+    monkeypatch.setenv("LAMMPS_POTENTIALS", dirs.format(p=POTENTIALS))
+    rc, screen, log = run_deck(set_line(file=file), tmp_path)
+    assert rc == 0 and "ERROR" not in screen, screen[-1500:]
+    path = os.path.join(POTENTIALS, "ness_sun.lubcontact")
+    assert re.search(r"pair lubcontact: parameter set base from (\S+) line \d+", log).group(1) \
+        in (path, path.replace("potentials/", "potentials//"))
+
+
+def test_parameter_file_as_given_comes_before_lammps_potentials(tmp_path, monkeypatch):
+    monkeypatch.setenv("LAMMPS_POTENTIALS", POTENTIALS)
+    (tmp_path / "ness_sun.lubcontact").write_text(
+        "# UNITS: lj\nbase 0.1 0.001 0.05 20000.0 5714.285714 0.2 0.0\n")
+    rc, screen, log = run_deck(set_line(), tmp_path)
+    assert rc == 0, screen[-1500:]
+    assert "pair lubcontact: parameter set base from ness_sun.lubcontact line 2" in log
+
+
+def test_parameter_file_not_found_names_where_it_looked(tmp_path, monkeypatch):
+    monkeypatch.setenv("LAMMPS_POTENTIALS", f"/nonexistent:{POTENTIALS}")
+    rc, screen, log = run_deck(set_line(file="some/nosuch.lubcontact"), tmp_path)
+    assert rc != 0
+    error = [line for line in screen.splitlines() if line.startswith("ERROR")][0]
+    assert ("cannot find parameter file some/nosuch.lubcontact (looked for as given, then as "
+            "nosuch.lubcontact in LAMMPS_POTENTIALS: /nonexistent/nosuch.lubcontact "
+            f"{POTENTIALS}/nosuch.lubcontact)") in error, error
 
 
 def test_per_atom_energy_and_virial_add_up():

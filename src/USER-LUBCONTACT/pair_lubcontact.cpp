@@ -873,9 +873,9 @@ void PairLubContact::estimate_stable_timestep()
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       const double mi = lightest[i], mj = lightest[j];
+      const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
-      const TimestepLimit limit = stable_timestep(mi, lightest[ntypes + 1 + i], mj,
-                                                  lightest[ntypes + 1 + j], coefficients(i, j), step);
+      const TimestepLimit limit = stable_timestep(mi, ai, mj, aj, coefficients(i, j), step);
       if (limit.dt < dt_stable) {
         dt_stable = limit.dt;
         worst_i = i;

@@ -5,14 +5,17 @@
 #include "pair_lubcontact.h"
 
 #include "lubcontact_checks.h"
+#include "lubcontact_coefficients.h"
 #include "lubcontact_compat.h"
 #include "lubcontact_kernels.h"
+#include "lubcontact_timestep.h"
 #include "pair_lubcontact_loop.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "fix_deform.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -43,20 +46,14 @@ using LubContact::Series;
 using LubContact::GapScale;
 using LubContact::ShearVelocity;
 
+using LubContact::COEFFICIENTS;
+using LubContact::NCOEFF;
+using LubContact::PairCoefficients;
+
 namespace {
-// Order of the per-type-pair coefficients, in pair_coeff and in potential files.
-enum Coeff { C_ETA = 0, C_HMIN, C_HMAX, C_KN, C_KT, C_MU, C_KREP, NCOEFF };
-const char *const coeff_names[NCOEFF] = {"eta", "h_min", "h_max", "k_n", "k_t", "mu_p", "k_rep"};
-// what each may be (h_max must also exceed h_min), and why where it is not plain
-const LubContact::Range coeff_ranges[NCOEFF] = {
-    LubContact::at_least(0.0), LubContact::above(0.0),    LubContact::above(0.0),
-    LubContact::above(0.0),    LubContact::at_least(0.0), LubContact::at_least(0.0),
-    LubContact::at_least(0.0)};
-const char *const coeff_why[NCOEFF] = {"", "it regularises 1/h", "", "", "", "", ""};
-// unset type pairs mix the pure types' values: means for lengths, viscosity
-// and friction, geometric means for stiffnesses
-const bool coeff_geometric_mean[NCOEFF] = {false, false, false, true, true, false, true};
-const char *const COEFF_LINE = "name eta h_min h_max k_n k_t mu_p k_rep";
+// the rows of the coefficients the pair style itself reads (lubcontact_coefficients.h)
+constexpr int C_HMAX = LubContact::coefficient_index(&PairCoefficients::hmax);
+static_assert(C_HMAX < NCOEFF, "h_max is a coefficient");
 const char *const PAIR_COEFF = "pair_coeff (lubcontact)";    // where the coefficients are read
 const char *const PAIR_STYLE = "pair_style lubcontact";      // where the settings are read
 
@@ -136,6 +133,7 @@ void PairLubContact::compute(int eflag, int vflag)
     if (observer->begin_pass(update->ntimestep, update->setupflag != 0))
       active_observers.push_back(observer);
 
+  check_changed_coefficients();
   const int ntypes1 = atom->ntypes + 1;
   const LubContact::PairStep step = pass_settings();
   models.resize(ntypes1 * ntypes1);
@@ -194,14 +192,11 @@ void PairLubContact::order_neighbours_by_kind()
     bool in_order = true;
     for (int jj = 0, previous = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const LubContact::PairCoefficients &c = model_row[type[j]].coeff;
+      const PairCoefficients &c = model_row[type[j]].coeff;
       const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1],
                    dz = x[3 * i + 2] - x[3 * j + 2];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      const double radsum = radius[i] + radius[j], near = radsum + c.hmin,
-                   far = radsum + c.hmax;
-      // 0 touching, 1 within h_min, 2 within h_max, 3 beyond
-      const int kind = (rsq >= radsum * radsum) + (rsq > near * near) + (rsq >= far * far);
+      const int kind = LubContact::gap_kind(rsq, radius[i], radius[j], c.hmin, c.hmax, gap_scale);
       kind_of_neighbour[jj] = kind;
       counts[kind]++;
       in_order = in_order && kind >= previous;
@@ -263,10 +258,11 @@ bool PairLubContact::batches_apply()
 #endif
 }
 
-LubContact::PairCoefficients PairLubContact::coefficients(int i, int j) const
+PairCoefficients PairLubContact::coefficients(int i, int j) const
 {
-  return {type_coeff[C_ETA][i][j], type_coeff[C_HMIN][i][j], type_coeff[C_HMAX][i][j], type_coeff[C_KN][i][j],
-          type_coeff[C_KT][i][j],  type_coeff[C_MU][i][j],   type_coeff[C_KREP][i][j]};
+  PairCoefficients c;
+  for (int k = 0; k < NCOEFF; k++) c.*COEFFICIENTS[k].member = type_coeff[k][i][j];
+  return c;
 }
 
 LubContact::PairStep PairLubContact::pass_settings() const
@@ -443,9 +439,8 @@ void PairLubContact::settings(int narg, char **arg)
 void PairLubContact::coeff(int narg, char **arg)
 {
   if (narg != 4 && narg != 2 + NCOEFF)
-    error->all(FLERR,
-               "pair_coeff (lubcontact): expected 'I J eta h_min h_max k_n k_t mu_p k_rep' or "
-               "'I J file name', got {} arguments", narg);
+    error->all(FLERR, "{}: expected 'I J {}' or 'I J file name', got {} arguments", PAIR_COEFF,
+               LubContact::coefficient_names(), narg);
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -455,16 +450,16 @@ void PairLubContact::coeff(int narg, char **arg)
   double values[NCOEFF];
   if (narg == 4 && utils::is_double(arg[2]))
     error->all(FLERR,
-               "pair_coeff (lubcontact): got 2 numbers ({} {}) where 'I J file name' or all {} "
-               "coefficients 'eta h_min h_max k_n k_t mu_p k_rep' were expected",
-               arg[2], arg[3], static_cast<int>(NCOEFF));    // fmt 10: no enums
+               "{}: got 2 numbers ({} {}) where 'I J file name' or all {} coefficients '{}' were "
+               "expected", PAIR_COEFF, arg[2], arg[3], NCOEFF, LubContact::coefficient_names());
   std::string where = PAIR_COEFF;
   if (narg == 4)
     where = read_parameter_file(arg[2], arg[3], values);
   else
     for (int k = 0; k < NCOEFF; k++)
       if (!LubContact::parse_number(arg[2 + k], values[k]))
-        error->all(FLERR, "{}: {}", where, LubContact::not_a_number(coeff_names[k], arg[2 + k]));
+        error->all(FLERR, "{}: {}", where,
+                   LubContact::not_a_number(COEFFICIENTS[k].name, arg[2 + k]));
   check_coefficients(values, where);
 
   int count = 0;
@@ -485,17 +480,44 @@ void PairLubContact::set_coeff(int i, int j, const double *values)
 // Each coefficient finite and in its range (where: the command, or file and line).
 void PairLubContact::check_coefficients(const double *values, const std::string &where)
 {
-  for (int k = 0; k < NCOEFF; k++)
-    LubContact::check_range(error, FLERR, where, coeff_names[k], values[k], coeff_ranges[k],
-                            coeff_why[k]);
-  if (values[C_HMIN] >= values[C_HMAX])
-    error->all(FLERR, "{}: h_min ({}) must be smaller than h_max ({})", where, values[C_HMIN],
-               values[C_HMAX]);
+  const std::string problem = coefficients_problem(LubContact::coefficients_of(values));
+  if (!problem.empty()) error->all(FLERR, "{}: {}", where, problem);
 }
 
-/* Named parameter set from a parameter file: lines 'name eta h_min h_max
-   k_n k_t mu_p k_rep', text after '#' a comment.  Rank 0 reads the whole
-   file and finds its first malformed line (too few or too many words, a
+// What is wrong with a type pair's coefficients, or "" when nothing is.
+std::string PairLubContact::coefficients_problem(const PairCoefficients &c)
+{
+  for (const LubContact::CoefficientSpec &spec : COEFFICIENTS) {
+    const std::string problem =
+        LubContact::range_problem(spec.name, c.*spec.member, spec.range, spec.why);
+    if (!problem.empty()) return problem;
+  }
+  if (c.hmin >= c.hmax)
+    return fmt::format("{} ({}) must be smaller than {} ({})",
+                       LubContact::coefficient_name(&PairCoefficients::hmin), c.hmin,
+                       LubContact::coefficient_name(&PairCoefficients::hmax), c.hmax);
+  return "";
+}
+
+// pair_coeff checked the coefficients; fix adapt (or another writer through
+// extract()) may have changed them since: each pass checks them again.
+void PairLubContact::check_changed_coefficients()
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      const PairCoefficients c = coefficients(i, j);
+      if (LubContact::coefficients_valid(c)) continue;
+      error->all(FLERR,
+                 "pair lubcontact: at step {}, type pair {} {}: {}; a command has changed it "
+                 "since pair_coeff (fix adapt, or another writer through the pair style's "
+                 "extract()): keep it in range",
+                 update->ntimestep, i, j, coefficients_problem(c));
+    }
+}
+
+/* Named parameter set from a parameter file: lines of a name and the
+   coefficients in table order, text after '#' a comment.  Rank 0 reads the
+   whole file and finds its first malformed line (too few or too many words, a
    value that is no number, a name given twice); every rank then stops
    with it, or gets the set.  Numbers are tested before they are converted,
    so no tokenizer exception is thrown.  Returns "pair_coeff (lubcontact):
@@ -523,15 +545,52 @@ std::string PairLubContact::read_parameter_file(const char *file, const char *na
   return fmt::format("{}: file {} line {}", PAIR_COEFF, file, set_line);
 }
 
+static bool readable(const std::string &path)
+{
+  FILE *fp = fopen(path.c_str(), "r");
+  if (fp) fclose(fp);
+  return fp != nullptr;
+}
+
+/* A parameter file: as given (relative to the working directory), else, when
+   LAMMPS_POTENTIALS is set, its name (without the directories) in each of
+   the directories that variable lists, separated by ':'.  The package looks
+   itself, as not every LAMMPS build's utils::get_potential_file_path() does
+   (Debian's looks in its own potentials folder).  Returns "" when none is
+   readable, saying in tried where it looked.                              */
+static std::string find_parameter_file(const std::string &file, std::string &tried)
+{
+  if (readable(file)) return file;
+  tried = "looked for as given";
+  const char *dirs = getenv("LAMMPS_POTENTIALS");
+  if (!dirs || !*dirs) {
+    tried += "; LAMMPS_POTENTIALS, whose directories are looked in next, is not set";
+    return "";
+  }
+  const std::string name = file.substr(file.rfind('/') + 1);    // (npos + 1 = 0)
+  tried += ", then as " + name + " in LAMMPS_POTENTIALS:";
+  const std::string list = dirs;
+  for (size_t start = 0; start <= list.size();) {
+    size_t end = list.find(':', start);
+    if (end == std::string::npos) end = list.size();
+    const std::string dir = list.substr(start, end - start);
+    start = end + 1;
+    if (dir.empty()) continue;
+    const std::string path = (dir.back() == '/' ? dir : dir + "/") + name;
+    if (readable(path)) return path;
+    tried += " " + path;
+  }
+  return "";
+}
+
 // Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
-// in values and its line number in set_line.
+// in values and its line number in set_line (and the file it came from in the log).
 std::string PairLubContact::scan_parameter_file(const char *file, const char *name,
                                                 double *values, int &set_line)
 {
-  const std::string path = utils::get_potential_file_path(file);
-  if (path.empty())
-    return fmt::format("cannot find parameter file {} (looked for in the current directory, "
-                       "then in the directory named by LAMMPS_POTENTIALS)", file);
+  std::string tried;
+  const std::string path = find_parameter_file(file, tried);
+  if (path.empty()) return fmt::format("cannot find parameter file {} ({})", file, tried);
   const std::string units = utils::get_potential_units(path, "lubcontact");
   if (!units.empty() && units != update->unit_style)
     return fmt::format("parameter file {} is for units {}, but units {} are in use", file, units,
@@ -554,13 +613,12 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     const std::string at = fmt::format("file {} line {}", file, lineno);
     const int nwords = words.size();
     if (nwords != 1 + NCOEFF) {
-      std::string detail = "missing:";
-      if (nwords > 1 + NCOEFF)
-        detail = "extra word '" + words[1 + NCOEFF] + "'";
-      else
-        for (int k = nwords - 1; k < NCOEFF; k++) detail += std::string(" ") + coeff_names[k];
-      problem = fmt::format("{}: expected '{}', got {} word{} ({})", at, COEFF_LINE, nwords,
-                            nwords == 1 ? "" : "s", detail);
+      const std::string detail = (nwords > 1 + NCOEFF)
+          ? "extra word '" + words[1 + NCOEFF] + "'"
+          : "missing: " + LubContact::coefficient_names(nwords - 1);
+      problem = fmt::format("{}: expected 'name {}', got {} word{} ({})", at,
+                            LubContact::coefficient_names(), nwords, nwords == 1 ? "" : "s",
+                            detail);
       break;
     }
     auto seen = first_line.find(words[0]);
@@ -573,7 +631,8 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     double row[NCOEFF];
     for (int k = 0; k < NCOEFF && problem.empty(); k++)
       if (!LubContact::parse_number(words[1 + k], row[k]))
-        problem = fmt::format("{}: {}", at, LubContact::not_a_number(coeff_names[k], words[1 + k]));
+        problem = fmt::format("{}: {}", at,
+                              LubContact::not_a_number(COEFFICIENTS[k].name, words[1 + k]));
     if (!problem.empty()) break;
     if (words[0] == name) {
       for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
@@ -583,6 +642,9 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
   fclose(fp);
   if (problem.empty() && set_line == 0)
     problem = fmt::format("no parameter set named {} in file {}", name, file);
+  if (problem.empty())
+    utils::logmesg(lmp, "pair lubcontact: parameter set {} from {} line {}\n", name, path,
+                   set_line);
   return problem;
 }
 
@@ -663,7 +725,47 @@ void PairLubContact::init_style()
 void PairLubContact::setup()
 {
   if (!history_checked) warn_if_no_history();
+  if (update->whichflag == 1) warn_of_integrators_without_rotation();
   if (estimate_flag) estimate_stable_timestep();
+}
+
+// The integrators of positions only (fix nve, nvt, npt, nph and their
+// variants, nvt/sllod, ...): every time-integrating fix style but those for
+// spheres, rigid bodies and prescribed motion.
+static bool integrates_no_rotation(const std::string &style)
+{
+  for (const char *rotating : {"sphere", "rigid", "move"})
+    if (style.find(rotating) != std::string::npos) return false;
+  return true;
+}
+
+// Such an integrator ignores the torques of the style, if it makes any
+// (shear and pump lubrication, or friction): said once per fix.
+void PairLubContact::warn_of_integrators_without_rotation()
+{
+  bool torques = false;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      const PairCoefficients c = coefficients(i, j);
+      torques = torques || (lubrication == Lubrication::Full && c.eta > 0.0) ||
+          (c.kt > 0.0 && c.mu > 0.0);
+    }
+  if (!torques) return;
+  for (int k = 0; k < modify->nfix; k++) {
+    const Fix *fix = modify->fix[k];
+    if (!fix->time_integrate || !integrates_no_rotation(fix->style)) continue;
+    bool warned = false;
+    for (const std::string &id : rotation_warned) warned = warned || id == fix->id;
+    if (warned) continue;
+    rotation_warned.push_back(fix->id);
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "pair lubcontact: fix {} ({}) integrates the positions but not the "
+                     "rotations, so it ignores the torques of the shear and pump lubrication and "
+                     "of the tangential contacts: use fix nve/sphere (or another sphere "
+                     "integrator) to integrate both",
+                     fix->id, fix->style);
+  }
 }
 
 // At the first run set-up (lists and histories are in place): touching pairs
@@ -685,9 +787,8 @@ void PairLubContact::warn_if_no_history()
       double del[3];
       for (int k = 0; k < 3; k++) del[k] = x[i][k] - x[j][k];
       const double radsum = radius[i] + radius[j];
-      if (dot3(del, del) >= radsum * radsum || type_coeff[C_MU][it][jt] <= 0.0 ||
-          type_coeff[C_KT][it][jt] <= 0.0)
-        continue;
+      const PairCoefficients c = coefficients(it, jt);
+      if (dot3(del, del) >= radsum * radsum || c.mu <= 0.0 || c.kt <= 0.0) continue;
       // with newton off a pair with a ghost is also on the ghost's own rank
       const double w = (j < atom->nlocal || force->newton_pair) ? 1.0 : 0.5;
       const double *u = &fix_history->firstvalue[i][SIZE_HISTORY * jj];
@@ -733,22 +834,20 @@ double PairLubContact::init_one(int i, int j)
 {
   double values[NCOEFF];
   for (int k = 0; k < NCOEFF; k++) {
-    const double a = type_coeff[k][i][i], b = type_coeff[k][j][j];
     if (setflag[i][j] == 0)    // mixed anew at every init, so that fix adapt of I I carries over
-      type_coeff[k][i][j] = coeff_geometric_mean[k] ? std::sqrt(a * b) : 0.5 * (a + b);
+      type_coeff[k][i][j] =
+          LubContact::mix_coefficient(k, type_coeff[k][i][i], type_coeff[k][j][j]);
     values[k] = type_coeff[k][i][j];
   }
   set_coeff(j, i, values);
-  return maxrad_type[i] + maxrad_type[j] +
-      LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], maxrad_type[i], maxrad_type[j],
-                                  gap_scale);
+  return LubContact::pair_cutoff(type_coeff[C_HMAX][i][j], maxrad_type[i], maxrad_type[j],
+                                 gap_scale);
 }
 
 /* ----------------------------------------------------------------------
-   Largest stable timestep of the explicit integration, from the stiffest
-   pair modes at h_min: normal (contact spring + squeeze) and tangential
-   (tangential spring + shear, with the rotations) of the lightest spheres
-   of each type pair, and the pump couple on their rotations.
+   Largest stable timestep of the explicit integration: the smallest over
+   the type pairs of LubContact::stable_timestep() (lubcontact_timestep.h)
+   of the lightest sphere of each type.
 ------------------------------------------------------------------------- */
 
 void PairLubContact::estimate_stable_timestep()
@@ -767,6 +866,7 @@ void PairLubContact::estimate_stable_timestep()
   }
   MPI_Allreduce(local, lightest, 2 * (ntypes + 1), MPI_DOUBLE, MPI_MIN, world);
 
+  const PairStep step = pass_settings();
   double dt_stable = INFINITY;
   int worst_i = 0, worst_j = 0;
   const char *worst_mode = "";
@@ -775,29 +875,13 @@ void PairLubContact::estimate_stable_timestep()
       const double mi = lightest[i], mj = lightest[j];
       const double ai = lightest[ntypes + 1 + i], aj = lightest[ntypes + 1 + j];
       if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // type has no atoms
-      const PairCoefficients c = coefficients(i, j);
-      const double hm = pair_gap_length(c.hmin, ai, aj, gap_scale);
-      const Resistance res = pair_resistance(ai, aj, hm, lubrication, pump_form, series);
-      const double meff = mi * mj / (mi + mj);
-      const double six_pi_eta = 6.0 * PI * c.eta;
-      const double krep_stiffness = 1.25 * c.krep / (hm * hm * std::sqrt(std::sqrt(hm)));
-      // solid-sphere moments of inertia 0.4 m a^2: a tangential push at the
-      // surface moves it 3.5 times as far as the same push at the centre
-      const double mode_dt[3] = {
-          critical_timestep(meff, c.kn + krep_stiffness, six_pi_eta * res.squeeze),
-          critical_timestep(meff / 3.5, c.kt, six_pi_eta * res.shear),
-          critical_timestep(0.4 * (mi * ai * ai) * (mj * aj * aj) / (mi * ai * ai + mj * aj * aj),
-                            0.0, PI * c.eta * res.pump)};
-      const char *mode_names[3] = {"normal contact spring and squeeze lubrication",
-                                   "tangential spring and shear lubrication",
-                                   "pump lubrication of rotations"};
-      for (int m = 0; m < 3; m++)
-        if (mode_dt[m] < dt_stable) {
-          dt_stable = mode_dt[m];
-          worst_i = i;
-          worst_j = j;
-          worst_mode = mode_names[m];
-        }
+      const TimestepLimit limit = stable_timestep(mi, ai, mj, aj, coefficients(i, j), step);
+      if (limit.dt < dt_stable) {
+        dt_stable = limit.dt;
+        worst_i = i;
+        worst_j = j;
+        worst_mode = timestep_mode_name(limit.mode);
+      }
     }
   delete[] local;
   delete[] lightest;
@@ -952,7 +1036,8 @@ void *PairLubContact::extract(const char *name, int &dim)
 {
   dim = 2;
   for (int k = 0; k < NCOEFF; k++)
-    if (strcmp(name, coeff_names[k]) == 0) return (void *) type_coeff[k];
+    if (COEFFICIENTS[k].adaptable && strcmp(name, COEFFICIENTS[k].name) == 0)
+      return (void *) type_coeff[k];
   return nullptr;
 }
 
@@ -992,19 +1077,18 @@ double PairLubContact::memory_usage()
 double PairLubContact::atom2cut(int i)
 {
   const double ai = atom->radius[i];
-  double cut_hmax = 0.0;
+  double cut = 0.0;
   for (int t = 1; t <= atom->ntypes; t++)
-    cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][atom->type[i]][t],
-                                                         ai, ai, gap_scale));
-  return 2.0 * ai + cut_hmax;
+    cut = MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][atom->type[i]][t], ai, ai,
+                                           gap_scale));
+  return cut;
 }
 
 double PairLubContact::radii2cut(double r1, double r2)
 {
-  double cut_hmax = 0.0;
+  double cut = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = 1; j <= atom->ntypes; j++)
-      cut_hmax = MAX(cut_hmax, LubContact::pair_gap_length(type_coeff[C_HMAX][i][j], r1, r2,
-                                                           gap_scale));
-  return r1 + r2 + cut_hmax;
+      cut = MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][i][j], r1, r2, gap_scale));
+  return cut;
 }

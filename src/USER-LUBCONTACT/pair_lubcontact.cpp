@@ -945,6 +945,10 @@ void PairLubContact::read_restart_settings(FILE *fp)
 void PairLubContact::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
+  // the count first, so that a file written with another coefficient table
+  // is refused instead of read out of step
+  const int ncoeff = NCOEFF;
+  fwrite(&ncoeff, sizeof(int), 1, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -959,6 +963,14 @@ void PairLubContact::write_restart(FILE *fp)
 void PairLubContact::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
+  int ncoeff = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &ncoeff, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&ncoeff, 1, MPI_INT, 0, world);
+  if (ncoeff != NCOEFF)
+    error->all(FLERR,
+               "pair lubcontact: the restart file holds {} coefficients per type pair, this "
+               "build has {}; it was written by another version of the package",
+               ncoeff, NCOEFF);
   allocate();
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {

@@ -4,7 +4,7 @@ from one says in a warning (docs/pair_lubcontact.rst, "restart info")."""
 
 import re
 
-from conftest import coeff_line, lammps_version, run_deck, sphere_commands
+from conftest import BASE_COEFFS, coeff_line, lammps_version, run_deck, sphere_commands
 
 # two touching spheres (overlap 0.01), one sliding past the other: after
 # 100 steps the tangential spring is at its Coulomb cap mu_p k_n delta = 40
@@ -62,3 +62,19 @@ def test_no_warning_without_friction_or_contact(tmp_path):
     apart = [dict(SLIDING[0]), dict(SLIDING[1], x=(1.02, 0.0, 0.0))]
     screen = run(tmp_path, sphere_commands(apart) + ["run 0"])
     assert "tangential contact history" not in screen
+
+
+def test_restart_of_another_coefficient_table_is_refused(tmp_path):
+    # the pair section records how many coefficients a type pair has; a file
+    # whose count differs (another version's table) stops read_restart
+    import struct
+    run(tmp_path, sphere_commands(SLIDING) + ["run 0", "write_restart slide.restart"])
+    path = tmp_path / "slide.restart"
+    data = path.read_bytes()
+    count, coeffs = struct.pack("i", 7), struct.pack("i", 1) + struct.pack("7d", *BASE_COEFFS)
+    assert data.count(count + coeffs) == 1
+    path.write_bytes(data.replace(count + coeffs, struct.pack("i", 8) + coeffs))
+    rc, screen, _ = run_deck(["read_restart slide.restart"], tmp_path, timeout=60)
+    assert rc != 0
+    assert ("pair lubcontact: the restart file holds 8 coefficients per type pair, "
+            "this build has 7") in " ".join(screen.split())

@@ -47,16 +47,16 @@ if(SPHINX_BUILD)
 endif()
 
 # The C++ sources follow LAMMPS's layout (.clang-format at the top): clang-format
-# --dry-run -Werror fails on the first file it would change.  The entry exists
-# always; it runs once LUBCONTACT_FORMAT_CHECK is on, which the commit that
-# reformats the sources turns on by default (until then ctest lists it as
-# "Not Run (Disabled)").  Reformat with the command in .clang-format.
-option(LUBCONTACT_FORMAT_CHECK "Run the clang-format check of src/ and tests/unit/ in ctest" OFF)
+# --dry-run -Werror fails on the first file it would change.  Reformat with the
+# command in .clang-format; LUBCONTACT_FORMAT_CHECK off lists the entry as
+# "Not Run (Disabled)".
+option(LUBCONTACT_FORMAT_CHECK "Run the clang-format check of src/ and tests/unit/ in ctest" ON)
 find_program(CLANG_FORMAT NAMES clang-format-14 clang-format)
 if(CLANG_FORMAT)
   file(GLOB FORMAT_CHECKED_SOURCES CONFIGURE_DEPENDS
        ${CMAKE_SOURCE_DIR}/src/*/*.h ${CMAKE_SOURCE_DIR}/src/*/*.cpp
-       ${CMAKE_SOURCE_DIR}/tests/unit/*.h ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+       ${CMAKE_SOURCE_DIR}/tests/unit/*.h ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp
+       ${CMAKE_SOURCE_DIR}/tests/tools/*.cpp)
   add_test(NAME format.clang-format
            COMMAND ${CLANG_FORMAT} --dry-run -Werror -style=file ${FORMAT_CHECKED_SOURCES}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -6,9 +6,9 @@
 
 #include "domain.h"
 #include "error.h"
+#include "group.h"
 #include "input.h"
 #include "lubcontact_checks.h"
-#include "group.h"
 #include "math_eigen.h"
 #include "memory.h"
 #include "update.h"
@@ -24,8 +24,8 @@ using namespace LAMMPS_NS;
 static const char *const WHERE = "compute lubcontact/micro";
 
 ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg) :
-    ComputeLubContact(lmp, narg, arg), fc_min(0.0), stress_min(0.0), nbins(0), pdf_lo(0.0), pdf_hi(0.0),
-    pdf(nullptr), array_step(-1)
+    ComputeLubContact(lmp, narg, arg), fc_min(0.0), stress_min(0.0), nbins(0), pdf_lo(0.0),
+    pdf_hi(0.0), pdf(nullptr), array_step(-1)
 {
   using namespace LubContact;    // the argument checks
   int iarg = 3;
@@ -38,32 +38,31 @@ ComputeLubContactMicro::ComputeLubContactMicro(LAMMPS *lmp, int narg, char **arg
       iarg += 2;
     } else if (key == "stress_min") {
       if (iarg + 2 > narg)
-        error->all(FLERR, "compute lubcontact/micro: keyword stress_min needs a stress value "
-                          "or v_name");
+        error->all(FLERR,
+                   "compute lubcontact/micro: keyword stress_min needs a stress value "
+                   "or v_name");
       if (std::strncmp(arg[iarg + 1], "v_", 2) == 0 && arg[iarg + 1][2] != '\0')
         stress_min_variable = arg[iarg + 1] + 2;
       else
-        stress_min = numeric_argument(error, FLERR, WHERE, "stress_min", arg[iarg + 1],
-                                      at_least(0.0));
+        stress_min =
+            numeric_argument(error, FLERR, WHERE, "stress_min", arg[iarg + 1], at_least(0.0));
       iarg += 2;
     } else if (key == "pdf") {
       if (iarg + 4 > narg)
         error->all(FLERR, "compute lubcontact/micro: keyword pdf needs h_lo h_hi nbins");
-      pdf_lo = numeric_argument(error, FLERR, WHERE, "pdf h_lo", arg[iarg + 1],
-                                any_number());
-      pdf_hi = numeric_argument(error, FLERR, WHERE, "pdf h_hi", arg[iarg + 2],
-                                any_number());
+      pdf_lo = numeric_argument(error, FLERR, WHERE, "pdf h_lo", arg[iarg + 1], any_number());
+      pdf_hi = numeric_argument(error, FLERR, WHERE, "pdf h_hi", arg[iarg + 2], any_number());
       nbins = static_cast<int>(numeric_argument(error, FLERR, WHERE, "pdf nbins", arg[iarg + 3],
                                                 integer_in(1.0, INT_MAX)));
       if (pdf_hi <= pdf_lo)
-        error->all(FLERR, "{}: pdf h_hi ({}) must be larger than h_lo ({})", WHERE, pdf_hi,
-                   pdf_lo);
+        error->all(FLERR, "{}: pdf h_hi ({}) must be larger than h_lo ({})", WHERE, pdf_hi, pdf_lo);
       // the bin width, which the bin centres and the density divide by
       check_range(error, FLERR, WHERE, "pdf h_hi - h_lo", pdf_hi - pdf_lo, above(0.0));
       iarg += 4;
     } else {
-      error->all(FLERR, "compute lubcontact/micro: unknown keyword {} (expected fc_min, stress_min or pdf)",
-                 key);
+      error->all(
+          FLERR,
+          "compute lubcontact/micro: unknown keyword {} (expected fc_min, stress_min or pdf)", key);
     }
   }
 
@@ -169,7 +168,8 @@ void ComputeLubContactMicro::compute_vector()
   for (int m = 0; m < 6; m++) {
     const double isotropic = (m < 3) ? 1.0 / 3.0 : 0.0;
     vector[FABRIC + m] = (npairs > 0.0) ? total[S_NN + m] / npairs - isotropic : 0.0;
-    vector[FABRIC_CONTACT + m] = (ncontacts > 0.0) ? total[S_NCNN + m] / ncontacts - isotropic : 0.0;
+    vector[FABRIC_CONTACT + m] = (ncontacts > 0.0) ? total[S_NCNN + m] / ncontacts - isotropic
+                                                   : 0.0;
   }
   vector[MEAN_GAP] = (npairs > 0.0) ? total[S_GAP] / npairs : 0.0;
   vector[MEAN_VN] = (npairs > 0.0) ? total[S_VN] / npairs : 0.0;

@@ -57,8 +57,7 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
       if (value.compare(0, 2, "v_") == 0)
         scale_var = value.substr(2);
       else
-        scale = numeric_argument(error, FLERR, WHERE, "scale", value, at_least(0.0),
-                                 "or v_name");
+        scale = numeric_argument(error, FLERR, WHERE, "scale", value, at_least(0.0), "or v_name");
     } else if (key == "rotation") {
       rotation = yes_no_argument(error, FLERR, WHERE, "rotation", value);
     } else if (key == "origin") {
@@ -104,11 +103,9 @@ void FixLubContactDrag::init()
   if (!scale_var.empty()) {
     scale_ivar = input->variable->find(scale_var.c_str());
     if (scale_ivar < 0)
-      error->all(FLERR, "{}: variable {} (keyword scale) does not exist",
-                 WHERE, scale_var);
+      error->all(FLERR, "{}: variable {} (keyword scale) does not exist", WHERE, scale_var);
     if (!input->variable->equalstyle(scale_ivar))
-      error->all(FLERR, "{}: variable {} (keyword scale) must be equal-style",
-                 WHERE, scale_var);
+      error->all(FLERR, "{}: variable {} (keyword scale) must be equal-style", WHERE, scale_var);
   }
   // without remap v an atom that crosses a moving boundary keeps the flow
   // velocity of the side it left, and the drag would pull it back
@@ -159,8 +156,9 @@ void FixLubContactDrag::setup(int vflag)
     using namespace LubContact;
     local = MIN(local, critical_timestep(m, 0.0, translational_drag_coefficient(1.0, a)));
     if (rotation)
-      local = MIN(local, critical_timestep(SPHERE_INERTIA * m * a * a, 0.0,
-                                           rotational_drag_coefficient(1.0, a)));
+      local = MIN(
+          local,
+          critical_timestep(SPHERE_INERTIA * m * a * a, 0.0, rotational_drag_coefficient(1.0, a)));
   }
   MPI_Allreduce(&local, &unit_critical_dt, 1, MPI_DOUBLE, MPI_MIN, world);
   const double limit = unit_critical_dt / (eta * current_scale());

@@ -41,21 +41,21 @@ class FixLubContactDrag : public Fix {
   enum class Origin { Lower, Center };
 
  private:
-  double eta_given;          // the eta keyword's value; < 0: the pair style's
-  double eta;                // the fluid viscosity in use
-  double scale;              // multiplies force and torque
-  std::string scale_var;     // equal-style variable giving the scale, if any
+  double eta_given;         // the eta keyword's value; < 0: the pair style's
+  double eta;               // the fluid viscosity in use
+  double scale;             // multiplies force and torque
+  std::string scale_var;    // equal-style variable giving the scale, if any
   int scale_ivar;
   bool rotation;
   Origin origin;
   int nlevels_respa;
-  double unit_critical_dt;   // smallest stable timestep of the group's drag, times eta * scale
-  double eta_scaled;         // eta * scale of the last step
-  double power_total;        // the scalar ...
-  bigint power_step;         // ... of this step (-1: not summed since the last step)
+  double unit_critical_dt;    // smallest stable timestep of the group's drag, times eta * scale
+  double eta_scaled;          // eta * scale of the last step
+  double power_total;         // the scalar ...
+  bigint power_step;          // ... of this step (-1: not summed since the last step)
   int nmax;
-  double **drag;             // per atom: force and torque of the drag
-  double **pair_eta;         // pair lubcontact's eta, when the viscosity is its
+  double **drag;        // per atom: force and torque of the drag
+  double **pair_eta;    // pair lubcontact's eta, when the viscosity is its
 
   double current_scale();
   void resolve_eta();

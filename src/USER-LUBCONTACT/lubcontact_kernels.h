@@ -120,18 +120,20 @@ inline double squeeze_series(double a, double beta, double xi, double L)
 {
   const double b1 = 1.0 + beta;
   const double b2 = beta * beta;
-  return a * (b2 / (b1 * b1) / xi + (1.0 + 7.0 * beta + b2) / (5.0 * b1 * b1 * b1) * L +
-              (1.0 + 18.0 * beta - 29.0 * b2 + 18.0 * b2 * beta + b2 * b2) /
-                  (21.0 * b1 * b1 * b1 * b1) * xi * L);
+  return a *
+      (b2 / (b1 * b1) / xi + (1.0 + 7.0 * beta + b2) / (5.0 * b1 * b1 * b1) * L +
+       (1.0 + 18.0 * beta - 29.0 * b2 + 18.0 * b2 * beta + b2 * b2) / (21.0 * b1 * b1 * b1 * b1) *
+           xi * L);
 }
 
 inline double shear_series(double a, double beta, double xi, double L)
 {
   const double b1 = 1.0 + beta;
   const double b2 = beta * beta;
-  return a * (4.0 * beta * (2.0 + beta + 2.0 * b2) / (15.0 * b1 * b1 * b1) * L +
-              4.0 * (16.0 - 45.0 * beta + 58.0 * b2 - 45.0 * b2 * beta + 16.0 * b2 * b2) /
-                  (375.0 * b1 * b1 * b1 * b1) * xi * L);
+  return a *
+      (4.0 * beta * (2.0 + beta + 2.0 * b2) / (15.0 * b1 * b1 * b1) * L +
+       4.0 * (16.0 - 45.0 * beta + 58.0 * b2 - 45.0 * b2 * beta + 16.0 * b2 * b2) /
+           (375.0 * b1 * b1 * b1 * b1) * xi * L);
 }
 
 // Ness & Sun's pump series (Kim & Karrila eq. 9.25 form), with the '+' and
@@ -248,9 +250,12 @@ template <class T> inline T log_positive(T x)
   const auto biased = bits - UINT64_C(0x3fe6a09e667f3bcd) + bias;
   const auto e_field = biased & UINT64_C(0xfff0000000000000);
   const T m = double_of(bits - e_field + bias);
-  const T e = double_of((biased >> 52) | UINT64_C(0x4330000000000000)) - (4503599627370496.0 + 1024.0);
+  const T e =
+      double_of((biased >> 52) | UINT64_C(0x4330000000000000)) - (4503599627370496.0 + 1024.0);
   const T s = (m - 1.0) / (m + 1.0);
   const T z = s * s;
+  // the Horner nest reads best as a staircase
+  // clang-format off
   const T series = 2.0 +
       z * (2.0 / 3 +
            z * (2.0 / 5 +
@@ -260,6 +265,7 @@ template <class T> inline T log_positive(T x)
                                z * (2.0 / 13 +
                                     z * (2.0 / 15 +
                                          z * (2.0 / 17 + z * (2.0 / 19 + z * (2.0 / 21))))))))));
+  // clang-format on
   return e * 0.69314718055994530942 + s * series;
 }
 
@@ -367,12 +373,12 @@ inline Vec3Of<T> surface_tangential_velocity(const Vec3Of<T> &vr, const Vec3Of<T
   return vr - dot(vr, n) * n - cross(wsum, n);
 }
 
-inline void surface_tangential_velocity(const double vr[3], const double n[3],
-                                        const double wi[3], const double wj[3], double ai,
-                                        double aj, double dvt[3])
+inline void surface_tangential_velocity(const double vr[3], const double n[3], const double wi[3],
+                                        const double wj[3], double ai, double aj, double dvt[3])
 {
-  store3(dvt, surface_tangential_velocity(Vec3::load(vr), Vec3::load(n),
-                                         ai * Vec3::load(wi) + aj * Vec3::load(wj)));
+  store3(dvt,
+         surface_tangential_velocity(Vec3::load(vr), Vec3::load(n),
+                                     ai * Vec3::load(wi) + aj * Vec3::load(wj)));
 }
 
 // Keep the history in the current tangent plane without changing its length.
@@ -419,8 +425,7 @@ inline auto tangential_contact_force(double kt, double mu, T fn_mag, Vec3Of<T> &
   return sliding;
 }
 
-inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3],
-                                     double ft[3])
+inline bool tangential_contact_force(double kt, double mu, double fn_mag, double u[3], double ft[3])
 {
   Vec3 w = Vec3::load(u), f;
   const bool sliding = tangential_contact_force(kt, mu, fn_mag, w, f);
@@ -485,7 +490,7 @@ struct PairCoefficients {
 // What pair_forces() reads of a type pair whose spheres have radii ai, aj.
 struct PairModel {
   PairCoefficients coeff;
-  double ai = -1.0, aj = -1.0;    // no radius matches before the first set_radii
+  double ai = -1.0, aj = -1.0;                      // no radius matches before the first set_radii
   double hmin = 0.0, hmax = 0.0, inv_hmin = 0.0;    // of these radii (set_gap_lengths)
   double six_pi_eta, pi_eta;
   double overlap_max;    // deepest overlap allowed
@@ -601,7 +606,8 @@ LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const 
     res.pump = where(apart, res.pump);
   }
   out.flub_n = (-m.six_pi_eta) * res.squeeze * out.vn;
-  Vec3Of<T> dv_shear = (step.shear_velocity == ShearVelocity::Surface) ? out.dvt : p.vr - out.vn * n;
+  Vec3Of<T> dv_shear = (step.shear_velocity == ShearVelocity::Surface) ? out.dvt
+                                                                       : p.vr - out.vn * n;
   const Vec3 &spin = step.lubrication_spin_offset;
   if (spin.x != 0.0 || spin.y != 0.0 || spin.z != 0.0) {
     const Vec3Of<T> offset{all<T>(spin.x), all<T>(spin.y), all<T>(spin.z)};
@@ -632,8 +638,7 @@ LUBCONTACT_ALWAYS_INLINE PairResult<T> pair_forces(const PairState<T> &p, const 
   // torques: lever arm of the tangential forces, plus the pump couple
   const Vec3Of<T> nxft = cross(n, ftan);
   Vec3Of<T> pump{zero, zero, zero};
-  if (step.level == Lubrication::Full)
-    pump = ((-m.pi_eta) * res.pump) * (p.dw - dot(p.dw, n) * n);
+  if (step.level == Lubrication::Full) pump = ((-m.pi_eta) * res.pump) * (p.dw - dot(p.dw, n) * n);
   out.torque_i = pump - m.ai * nxft;
   out.torque_j = (-1.0) * (pump + m.aj * nxft);
   return out;

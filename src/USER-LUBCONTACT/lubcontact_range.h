@@ -24,11 +24,26 @@ struct Range {
   }
 };
 
-constexpr Range any_number() { return {-INFINITY, INFINITY, false, false, false}; }
-constexpr Range at_least(double lo) { return {lo, INFINITY, true, false, false}; }
-constexpr Range above(double lo) { return {lo, INFINITY, false, false, false}; }
-constexpr Range above_up_to(double lo, double hi) { return {lo, hi, false, true, false}; }
-constexpr Range integer_in(double lo, double hi) { return {lo, hi, true, true, true}; }
+constexpr Range any_number()
+{
+  return {-INFINITY, INFINITY, false, false, false};
+}
+constexpr Range at_least(double lo)
+{
+  return {lo, INFINITY, true, false, false};
+}
+constexpr Range above(double lo)
+{
+  return {lo, INFINITY, false, false, false};
+}
+constexpr Range above_up_to(double lo, double hi)
+{
+  return {lo, hi, false, true, false};
+}
+constexpr Range integer_in(double lo, double hi)
+{
+  return {lo, hi, true, true, true};
+}
 
 }    // namespace LubContact
 

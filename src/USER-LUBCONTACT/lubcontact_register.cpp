@@ -82,12 +82,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.author = "LubContact developers";
   plugin.handle = handle;
   // kind: pair, compute or fix; version: v1 (pair creators) or v2 (the others)
-#define LUBCONTACT_PLUGIN(kind, version, key, Class)                          \
-  plugin.style = #kind;                                                       \
-  plugin.name = #key;                                                         \
-  plugin.info = "LubContact " #kind " style " #key;                           \
-  plugin.creator.v##version =                                                 \
-      (lammpsplugin_factory##version *) &kind##_creator<Class>;               \
+#define LUBCONTACT_PLUGIN(kind, version, key, Class)                                    \
+  plugin.style = #kind;                                                                 \
+  plugin.name = #key;                                                                   \
+  plugin.info = "LubContact " #kind " style " #key;                                     \
+  plugin.creator.v##version = (lammpsplugin_factory##version *) &kind##_creator<Class>; \
   (*register_plugin)(&plugin, lmp);
 #define LUBCONTACT_PLUGIN_PAIR(key, Class) LUBCONTACT_PLUGIN(pair, 1, key, Class)
 #define LUBCONTACT_PLUGIN_COMPUTE(key, Class) LUBCONTACT_PLUGIN(compute, 2, key, Class)

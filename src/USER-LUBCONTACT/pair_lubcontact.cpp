@@ -40,10 +40,10 @@ using namespace LAMMPS_NS;
 // (docs/pair_lubcontact.rst, "Stable is not accurate")
 static constexpr double ACCURATE_FRACTION = 0.4;
 using LubContact::dot3;
+using LubContact::GapScale;
 using LubContact::Lubrication;
 using LubContact::PumpForm;
 using LubContact::Series;
-using LubContact::GapScale;
 using LubContact::ShearVelocity;
 
 using LubContact::COEFFICIENTS;
@@ -99,7 +99,8 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   // The history fix gets the same ID in every run of a deck (not one numbered
   // by how many pair styles the process made), so read_restart finds its data.
   history_id = "NEIGH_HISTORY_LUBCONTACT";
-  for (int k = 2; modify->find_fix(history_id) >= 0 || modify->find_fix(history_id + "_DUMMY") >= 0; k++)
+  for (int k = 2; modify->find_fix(history_id) >= 0 || modify->find_fix(history_id + "_DUMMY") >= 0;
+       k++)
     history_id = "NEIGH_HISTORY_LUBCONTACT" + std::to_string(k);
   // a placeholder fix now keeps the history fix's place in the fix list,
   // so that a restart file restores it in the right order
@@ -151,15 +152,24 @@ void PairLubContact::compute(int eflag, int vflag)
   if (list->inum > 0) {
     const bool tally = evflag || !active_observers.empty();
     if (tally) {
-      if (force->newton_pair) eval_one_pair<1, 1>(); else eval_one_pair<1, 0>();
+      if (force->newton_pair)
+        eval_one_pair<1, 1>();
+      else
+        eval_one_pair<1, 0>();
     }
 #if LUBCONTACT_BATCH_WIDTH > 0
     else if (batches_apply()) {
-      if (force->newton_pair) eval_batches<1>(); else eval_batches<0>();
+      if (force->newton_pair)
+        eval_batches<1>();
+      else
+        eval_batches<0>();
     }
 #endif
     else {
-      if (force->newton_pair) eval_one_pair<0, 1>(); else eval_one_pair<0, 0>();
+      if (force->newton_pair)
+        eval_one_pair<0, 1>();
+      else
+        eval_one_pair<0, 0>();
     }
   }
 
@@ -281,7 +291,8 @@ LubContact::PairStep PairLubContact::pass_settings() const
 void PairLubContact::unstable(const char *what, int i, int j, double h, const char *input_fix)
 {
   const std::string pair = fmt::format("pair lubcontact: {} between atoms {} and {} (gap h = "
-                                       "{:.6g})", what, atom->tag[i], atom->tag[j], h);
+                                       "{:.6g})",
+                                       what, atom->tag[i], atom->tag[j], h);
   // formatted first: error->one(file, line, string) is the overload declared [[noreturn]]
   std::string message;
   if (update->setupflag)
@@ -302,7 +313,8 @@ void PairLubContact::overlap_too_large(int i, int j, double h)
 {
   const std::string input_fix = fmt::format(
       "the spheres overlap by more than overlap_limit = {} of the smaller diameter; move them "
-      "apart, make them smaller or raise overlap_limit", overlap_limit);
+      "apart, make them smaller or raise overlap_limit",
+      overlap_limit);
   unstable("overlap", i, j, h, input_fix.c_str());
 }
 
@@ -354,8 +366,7 @@ void PairLubContact::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (iarg + 2 > narg)
-      error->all(FLERR, "pair_style lubcontact: keyword {} needs a value", key);
+    if (iarg + 2 > narg) error->all(FLERR, "pair_style lubcontact: keyword {} needs a value", key);
     const std::string value = arg[iarg + 1];
     if (key == "lubrication") {
       if (value == "none")
@@ -365,7 +376,8 @@ void PairLubContact::settings(int narg, char **arg)
       else if (value == "full")
         lubrication = Lubrication::Full;
       else
-        error->all(FLERR, "pair_style lubcontact: lubrication must be none, squeeze or full, not {}",
+        error->all(FLERR,
+                   "pair_style lubcontact: lubrication must be none, squeeze or full, not {}",
                    value);
     } else if (key == "pump") {
       if (value == "seed")
@@ -405,8 +417,7 @@ void PairLubContact::settings(int narg, char **arg)
       legacy_spin =
           LubContact::yes_no_argument(error, FLERR, PAIR_STYLE, "legacy_spin_offset", value);
     } else if (key == "overlap_limit") {
-      overlap_limit = LubContact::numeric_argument(error, FLERR, PAIR_STYLE,
-                                                   "overlap_limit", value,
+      overlap_limit = LubContact::numeric_argument(error, FLERR, PAIR_STYLE, "overlap_limit", value,
                                                    LubContact::above_up_to(0.0, 1.0),
                                                    "a fraction of the smaller diameter");
     } else if (key == "kernel") {
@@ -425,7 +436,8 @@ void PairLubContact::settings(int narg, char **arg)
       error->all(FLERR,
                  "pair_style lubcontact: unknown keyword {} (expected lubrication, pump, series, "
                  "shear_velocity, gap_scale, lubricate_overlaps, legacy_spin_offset, "
-                 "overlap_limit, kernel or estimate)", key);
+                 "overlap_limit, kernel or estimate)",
+                 key);
     }
     iarg += 2;
   }
@@ -451,7 +463,8 @@ void PairLubContact::coeff(int narg, char **arg)
   if (narg == 4 && utils::is_double(arg[2]))
     error->all(FLERR,
                "{}: got 2 numbers ({} {}) where 'I J file name' or all {} coefficients '{}' were "
-               "expected", PAIR_COEFF, arg[2], arg[3], NCOEFF, LubContact::coefficient_names());
+               "expected",
+               PAIR_COEFF, arg[2], arg[3], NCOEFF, LubContact::coefficient_names());
   std::string where = PAIR_COEFF;
   if (narg == 4)
     where = read_parameter_file(arg[2], arg[3], values);
@@ -469,7 +482,8 @@ void PairLubContact::coeff(int narg, char **arg)
       setflag[i][j] = 1;
       count++;
     }
-  if (count == 0) error->all(FLERR, "pair_coeff (lubcontact): no type pairs in {} {}", arg[0], arg[1]);
+  if (count == 0)
+    error->all(FLERR, "pair_coeff (lubcontact): no type pairs in {} {}", arg[0], arg[1]);
 }
 
 void PairLubContact::set_coeff(int i, int j, const double *values)
@@ -523,8 +537,7 @@ void PairLubContact::check_changed_coefficients()
    so no tokenizer exception is thrown.  Returns "pair_coeff (lubcontact):
    file F line N", the set's place, for the range checks. */
 
-std::string PairLubContact::read_parameter_file(const char *file, const char *name,
-                                                double *values)
+std::string PairLubContact::read_parameter_file(const char *file, const char *name, double *values)
 {
   std::string problem;    // the first thing wrong, said by every rank
   int set_line = 0;
@@ -585,8 +598,8 @@ static std::string find_parameter_file(const std::string &file, std::string &tri
 
 // Rank 0's part of read_parameter_file(): what is wrong, or "" with the set
 // in values and its line number in set_line (and the file it came from in the log).
-std::string PairLubContact::scan_parameter_file(const char *file, const char *name,
-                                                double *values, int &set_line)
+std::string PairLubContact::scan_parameter_file(const char *file, const char *name, double *values,
+                                                int &set_line)
 {
   std::string tried;
   const std::string path = find_parameter_file(file, tried);
@@ -616,9 +629,9 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
       const std::string detail = (nwords > 1 + NCOEFF)
           ? "extra word '" + words[1 + NCOEFF] + "'"
           : "missing: " + LubContact::coefficient_names(nwords - 1);
-      problem = fmt::format("{}: expected 'name {}', got {} word{} ({})", at,
-                            LubContact::coefficient_names(), nwords, nwords == 1 ? "" : "s",
-                            detail);
+      problem =
+          fmt::format("{}: expected 'name {}', got {} word{} ({})", at,
+                      LubContact::coefficient_names(), nwords, nwords == 1 ? "" : "s", detail);
       break;
     }
     auto seen = first_line.find(words[0]);
@@ -631,8 +644,8 @@ std::string PairLubContact::scan_parameter_file(const char *file, const char *na
     double row[NCOEFF];
     for (int k = 0; k < NCOEFF && problem.empty(); k++)
       if (!LubContact::parse_number(words[1 + k], row[k]))
-        problem = fmt::format("{}: {}", at,
-                              LubContact::not_a_number(COEFFICIENTS[k].name, words[1 + k]));
+        problem =
+            fmt::format("{}: {}", at, LubContact::not_a_number(COEFFICIENTS[k].name, words[1 + k]));
     if (!problem.empty()) break;
     if (words[0] == name) {
       for (int k = 0; k < NCOEFF; k++) values[k] = row[k];
@@ -684,9 +697,10 @@ void PairLubContact::init_style()
   dt = update->dt;
 
   if (kernel == Kernel::Simd && LUBCONTACT_BATCH_WIDTH == 0)
-    error->all(FLERR,
-               "pair_style lubcontact: kernel simd needs a build whose compiler has vector types "
-               "(GCC or Clang, for x86-64 or ARM), and this is not one (use kernel auto or generic)");
+    error->all(
+        FLERR,
+        "pair_style lubcontact: kernel simd needs a build whose compiler has vector types "
+        "(GCC or Clang, for x86-64 or ARM), and this is not one (use kernel auto or generic)");
   const bool batched = (kernel != Kernel::Generic) && LUBCONTACT_BATCH_WIDTH > 0;
   if (comm->me == 0 && (batched != use_batches || !kernel_reported))
     utils::logmesg(lmp, "pair lubcontact: force loop {}\n",
@@ -914,8 +928,8 @@ void PairLubContact::estimate_stable_timestep()
 void PairLubContact::write_restart_settings(FILE *fp)
 {
   const int forms[7] = {static_cast<int>(lubrication), static_cast<int>(pump_form),
-                        static_cast<int>(series), static_cast<int>(shear_velocity),
-                        lubricate_overlaps ? 1 : 0, legacy_spin ? 1 : 0,
+                        static_cast<int>(series),      static_cast<int>(shear_velocity),
+                        lubricate_overlaps ? 1 : 0,    legacy_spin ? 1 : 0,
                         static_cast<int>(gap_scale)};
   fwrite(forms, sizeof(int), 7, fp);
   fwrite(&overlap_limit, sizeof(double), 1, fp);
@@ -1091,8 +1105,8 @@ double PairLubContact::atom2cut(int i)
   const double ai = atom->radius[i];
   double cut = 0.0;
   for (int t = 1; t <= atom->ntypes; t++)
-    cut = MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][atom->type[i]][t], ai, ai,
-                                           gap_scale));
+    cut =
+        MAX(cut, LubContact::pair_cutoff(type_coeff[C_HMAX][atom->type[i]][t], ai, ai, gap_scale));
   return cut;
 }
 

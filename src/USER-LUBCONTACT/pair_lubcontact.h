@@ -31,20 +31,20 @@ namespace LAMMPS_NS {
 
 // What the force pass knows of one interacting pair (h < h_max), as force on i.
 struct LubContactPairRecord {
-  int i, j;              // local/ghost indices; i is always local
-  double weight;         // 1, or 0.5 when a ghost pair is also seen by another rank (newton off)
-  double del[3];         // x_i - x_j
-  double n[3];           // unit vector from j to i
-  double h;              // surface gap (negative when overlapping)
-  double vn;             // dh/dt = (v_i - v_j).n
-  double dvt[3];         // tangential relative velocity of the surfaces
-  double flub_n;         // squeeze force along n
-  double flub_t[3];      // shear force
-  double fc_n;           // contact normal force along n (0 if not touching)
-  double fc_t[3];        // contact tangential force
-  double frep;           // repulsion along n
-  bool contact;          // h < 0
-  bool below_hmin;       // h < h_min
+  int i, j;            // local/ghost indices; i is always local
+  double weight;       // 1, or 0.5 when a ghost pair is also seen by another rank (newton off)
+  double del[3];       // x_i - x_j
+  double n[3];         // unit vector from j to i
+  double h;            // surface gap (negative when overlapping)
+  double vn;           // dh/dt = (v_i - v_j).n
+  double dvt[3];       // tangential relative velocity of the surfaces
+  double flub_n;       // squeeze force along n
+  double flub_t[3];    // shear force
+  double fc_n;         // contact normal force along n (0 if not touching)
+  double fc_t[3];      // contact tangential force
+  double frep;         // repulsion along n
+  bool contact;        // h < 0
+  bool below_hmin;     // h < h_min
 };
 
 class LubContactObserver {
@@ -60,8 +60,15 @@ class LubContactObserver {
 class PairLubContact : public Pair {
  public:
   // Per-pair extras of single(), in svector order.
-  enum SingleExtra { S_LUB_NORMAL = 0, S_LUB_TANGENTIAL, S_CONTACT_NORMAL, S_CONTACT_TANGENTIAL,
-                     S_REPULSION, S_GAP, NSINGLE };
+  enum SingleExtra {
+    S_LUB_NORMAL = 0,
+    S_LUB_TANGENTIAL,
+    S_CONTACT_NORMAL,
+    S_CONTACT_TANGENTIAL,
+    S_REPULSION,
+    S_GAP,
+    NSINGLE
+  };
   // which form of the force loop runs: keyword kernel
   enum class Kernel { Auto, Generic, Simd };
 
@@ -99,14 +106,14 @@ class PairLubContact : public Pair {
   LubContact::ShearVelocity shear_velocity;
   LubContact::GapScale gap_scale;
   bool lubricate_overlaps;
-  bool legacy_spin;         // legacy_spin_offset: lubricate/poly's defect, for comparisons
-  double overlap_limit;     // largest overlap allowed, fraction of the smaller diameter
-  int estimate_flag;        // print the timestep estimate at run start
+  bool legacy_spin;        // legacy_spin_offset: lubricate/poly's defect, for comparisons
+  double overlap_limit;    // largest overlap allowed, fraction of the smaller diameter
+  int estimate_flag;       // print the timestep estimate at run start
   double last_estimate, last_estimate_dt;    // what was printed last
   Kernel kernel;
-  bool use_batches;         // resolved at init_style
-  bool kernel_reported;     // the log has said which loop runs
-  bool history_checked;     // the first run set-up has looked for lost contact histories
+  bool use_batches;        // resolved at init_style
+  bool kernel_reported;    // the log has said which loop runs
+  bool history_checked;    // the first run set-up has looked for lost contact histories
 
   // The coefficients of each type pair, type_coeff[k][i][j] (k: the row of
   // LubContact::COEFFICIENTS, lubcontact_coefficients.h): set by pair_coeff,

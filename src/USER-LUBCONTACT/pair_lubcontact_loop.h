@@ -40,9 +40,8 @@ struct PairLoopData {
   PairLoopData(Atom *atom, NeighList *list, FixNeighHistory *history) :
       x(atom->x[0]), v(atom->v[0]), omega(atom->omega[0]), radius(atom->radius), f(atom->f[0]),
       torque(atom->torque[0]), type(atom->type), nlocal(atom->nlocal), ntypes1(atom->ntypes + 1),
-      inum(list->inum), ilist(list->ilist), numneigh(list->numneigh),
-      firstneigh(list->firstneigh), firsttouch(history->firstflag),
-      firsthistory(history->firstvalue)
+      inum(list->inum), ilist(list->ilist), numneigh(list->numneigh), firstneigh(list->firstneigh),
+      firsttouch(history->firstflag), firsthistory(history->firstvalue)
   {
   }
 };
@@ -80,8 +79,8 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
       PairState<double> pair;
       pair.del = xi - Vec3::load(&x[j3]);
       pair.rsq = dot(pair.del, pair.del);
-      const double cut =
-          touching_only ? ai + aj : pair_cutoff(model.coeff.hmax, ai, aj, step.gap_scale);
+      const double cut = touching_only ? ai + aj
+                                       : pair_cutoff(model.coeff.hmax, ai, aj, step.gap_scale);
       if (pair.rsq >= cut * cut) {
         touch[jj] = 0;
         history[0] = history[1] = history[2] = 0.0;
@@ -110,8 +109,8 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
             ? contact_energy(model.coeff.kn, model.coeff.kt, -out.h, out.history)
             : 0.0;
         if (evflag)
-          ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, out.force.x, out.force.y,
-                       out.force.z, pair.del.x, pair.del.y, pair.del.z);
+          ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, out.force.x, out.force.y, out.force.z,
+                       pair.del.x, pair.del.y, pair.del.z);
         if (!active_observers.empty()) {
           LubContactPairRecord record;
           record.i = i;
@@ -149,8 +148,18 @@ template <int TALLY, int NEWTON_PAIR> void PairLubContact::eval_one_pair()
 struct PairLubContact::BatchQueues {
   static constexpr int CAPACITY = 16;    // pairs; a multiple of every BATCH_WIDTH
   enum Column { DX, DY, DZ, RSQ, VX, VY, VZ, SX, SY, SZ, WX, WY, WZ, UX, UY, UZ, NCOLUMNS };
-  enum Result { FX = DX, FY = DY, FZ = DZ, TIX = VX, TIY = VY, TIZ = VZ, TJX = SX, TJY = SY,
-                TJZ = SZ, TOUCH = WX };
+  enum Result {
+    FX = DX,
+    FY = DY,
+    FZ = DZ,
+    TIX = VX,
+    TIY = VY,
+    TIZ = VZ,
+    TJX = SX,
+    TJY = SY,
+    TJZ = SZ,
+    TOUCH = WX
+  };
   struct Queue {
     double *columns;    // NCOLUMNS of CAPACITY each
     int count;
@@ -210,8 +219,12 @@ template <int NEWTON_PAIR> void PairLubContact::eval_batches()
     q.count = 0;
     const PairModel &model = *q.model;
     for (int first = 0; first < npairs; first += BATCH_WIDTH) {
-      auto column = [&](int c) { return load_batch(q.column(c) + first); };
-      auto vec3 = [&](int c) { return Vec3Of<Batch>{column(c), column(c + 1), column(c + 2)}; };
+      auto column = [&](int c) {
+        return load_batch(q.column(c) + first);
+      };
+      auto vec3 = [&](int c) {
+        return Vec3Of<Batch>{column(c), column(c + 1), column(c + 2)};
+      };
       PairState<Batch> pair;
       pair.del = vec3(Q::DX);
       pair.rsq = column(Q::RSQ);
@@ -228,8 +241,8 @@ template <int NEWTON_PAIR> void PairLubContact::eval_batches()
         const int lane = __builtin_ctz(lanes_of(out.too_deep) & valid);
         overlap_too_large(q.i[first + lane], q.j[first + lane], out.h[lane]);
       }
-      const Batch sum = out.force.x + out.force.y + out.force.z + out.torque_i.x +
-          out.torque_i.y + out.torque_i.z + out.torque_j.x + out.torque_j.y + out.torque_j.z;
+      const Batch sum = out.force.x + out.force.y + out.force.z + out.torque_i.x + out.torque_i.y +
+          out.torque_i.z + out.torque_j.x + out.torque_j.y + out.torque_j.z;
       if (lanes_of(non_finite(sum)) & valid)
         non_finite_force(q.i[first + __builtin_ctz(lanes_of(non_finite(sum)) & valid)]);
 
@@ -244,7 +257,9 @@ template <int NEWTON_PAIR> void PairLubContact::eval_batches()
       put(Q::UX, out.history);
       store_batch(q.column(Q::TOUCH) + first, where(out.contact, all<Batch>(1.0)));
       for (int k = first; k < first + lanes; k++) {
-        auto result = [&](int c) { return Vec3{q.column(c)[k], q.column(c + 1)[k], q.column(c + 2)[k]}; };
+        auto result = [&](int c) {
+          return Vec3{q.column(c)[k], q.column(c + 1)[k], q.column(c + 2)[k]};
+        };
         const int i = q.i[k], j = q.j[k];
         const Vec3 force = result(Q::FX);
         store3(&f[3 * i], Vec3::load(&f[3 * i]) + force);

@@ -69,9 +69,9 @@ int main(int argc, char **argv)
       lmp->input->file();
       delete lmp;
     }
-  } catch (LAMMPSAbortException &) {     // one rank stopped: take the others down
+  } catch (LAMMPSAbortException &) {    // one rank stopped: take the others down
     MPI_Abort(MPI_COMM_WORLD, 1);
-  } catch (LAMMPSException &) {          // every rank stopped together
+  } catch (LAMMPSException &) {    // every rank stopped together
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Finalize();
     return 1;

@@ -40,8 +40,8 @@ inline ld ref_squeeze(ld di, ld dj, ld h)
   const ld astar = di * dj / (2.0L * (di + dj));
   const ld lead = astar * astar / h;
   const ld c_ln = (1.0L + 7.0L * b + std::pow(b, 2)) / (5.0L * std::pow(1.0L + b, 3));
-  const ld c_xiln = (1.0L + 18.0L * b - 29.0L * std::pow(b, 2) + 18.0L * std::pow(b, 3) +
-                     std::pow(b, 4)) /
+  const ld c_xiln =
+      (1.0L + 18.0L * b - 29.0L * std::pow(b, 2) + 18.0L * std::pow(b, 3) + std::pow(b, 4)) /
       (21.0L * std::pow(1.0L + b, 4));
   return lead + s.a * (c_ln * s.L + c_xiln * s.xi * s.L);
 }
@@ -74,8 +74,8 @@ inline ld ref_pump_kk(ld di, ld dj, ld h)
   const OneSide s = side(di, dj, h);
   const ld b = s.beta;
   return 2.0L * b / (5.0L * (1.0L + b)) * s.L +
-      2.0L * (8.0L + 6.0L * b + 33.0L * std::pow(b, 2)) / (125.0L * std::pow(1.0L + b, 2)) *
-      s.xi * s.L;
+      2.0L * (8.0L + 6.0L * b + 33.0L * std::pow(b, 2)) / (125.0L * std::pow(1.0L + b, 2)) * s.xi *
+      s.L;
 }
 
 /* ---- Jeffrey & Onishi 1984 near-contact forms, in their own variables ----
@@ -104,8 +104,8 @@ inline ld ref_squeeze_jo(ld di, ld dj, ld h)
   const ld l = s.lambda, l1 = std::pow(1.0L + l, 3);
   const ld g1 = 2.0L * l * l / l1;
   const ld g2 = l * (1.0L + 7.0L * l + l * l) / (5.0L * l1);
-  const ld g3 = (1.0L + 18.0L * l - 29.0L * l * l + 18.0L * std::pow(l, 3) + std::pow(l, 4)) /
-      (42.0L * l1);
+  const ld g3 =
+      (1.0L + 18.0L * l - 29.0L * l * l + 18.0L * std::pow(l, 3) + std::pow(l, 4)) / (42.0L * l1);
   return s.a * (g1 / s.xi + g2 * s.L + g3 * s.xi * s.L);
 }
 

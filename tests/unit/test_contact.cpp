@@ -69,16 +69,16 @@ TEST(SurfaceVelocity, MatchesContactPointKinematics)
       ln[k] = n[k];
       lwi[k] = wi[k];
       lwj[k] = wj[k];
-      ri[k] = -(ld)ai * ln[k];    // lever arm of i's gap-facing point
-      rj[k] = (ld)aj * ln[k];     // lever arm of j's gap-facing point
+      ri[k] = -(ld) ai * ln[k];    // lever arm of i's gap-facing point
+      rj[k] = (ld) aj * ln[k];     // lever arm of j's gap-facing point
     }
     lcross(lwi, ri, ui);
     lcross(lwj, rj, uj);
-    for (int k = 0; k < 3; k++) rel[k] = (ld)vr[k] + ui[k] - uj[k];
+    for (int k = 0; k < 3; k++) rel[k] = (ld) vr[k] + ui[k] - uj[k];
     const ld rn = rel[0] * ln[0] + rel[1] * ln[1] + rel[2] * ln[2];
     for (int k = 0; k < 3; k++) {
       const ld want = rel[k] - rn * ln[k];
-      EXPECT_NEAR(dvt[k], (double)want, 1e-14 * 10.0) << "trial " << trial << " k " << k;
+      EXPECT_NEAR(dvt[k], (double) want, 1e-14 * 10.0) << "trial " << trial << " k " << k;
     }
   }
 }
@@ -270,8 +270,8 @@ const double kKt = 2.0 / 7.0 * kKn;
 
 TEST(TangentialContact, ElasticBelowCap)
 {
-  const double mu = 0.2, fn = 50.0;    // cap 10
-  double u[3] = {1e-4, -2e-4, 3e-4};   // |kt u| = 5714.3 * 3.74e-4 = 2.14 < 10
+  const double mu = 0.2, fn = 50.0;     // cap 10
+  double u[3] = {1e-4, -2e-4, 3e-4};    // |kt u| = 5714.3 * 3.74e-4 = 2.14 < 10
   const double u0[3] = {u[0], u[1], u[2]};
   double ft[3];
   const bool sliding = tangential_contact_force(kKt, mu, fn, u, ft);
@@ -327,9 +327,9 @@ TEST(TangentialContact, ZeroFrictionGivesZeroForce)
 // the spring unloads at once (the rescaled history is what makes it so).
 TEST(TangentialContact, SteadySlidingAccumulation)
 {
-  const double mu = 0.2, fn = 30.0;    // cap 6
-  const double vt[3] = {0.6, 0.8, 0.0};  // unit direction
-  const double vdt = 3.3e-5;             // |v| dt
+  const double mu = 0.2, fn = 30.0;        // cap 6
+  const double vt[3] = {0.6, 0.8, 0.0};    // unit direction
+  const double vdt = 3.3e-5;               // |v| dt
   const double cap = mu * fn;
   const double nstar = cap / (kKt * vdt);    // 31.8 steps to reach the cap
   double u[3] = {0.0, 0.0, 0.0}, ft[3];
@@ -343,7 +343,7 @@ TEST(TangentialContact, SteadySlidingAccumulation)
     EXPECT_LT(dot3(ft, vt), 0.0);
     if (sliding && first_slide < 0) first_slide = s;
   }
-  EXPECT_EQ(first_slide, (int)std::ceil(nstar));
+  EXPECT_EQ(first_slide, (int) std::ceil(nstar));
   EXPECT_NEAR(norm(u), cap / kKt, 1e-14 * cap / kKt);
   // reverse the sliding direction: elastic unloading starts immediately
   for (int s = 1; s <= 10; s++) {
@@ -363,15 +363,16 @@ TEST(ContactEnergy, Value)
   const double u[3] = {1e-4, -2e-4, 3e-5};
   // 0.5*20000*2.25e-6 + 0.5*(40000/7)*(1e-8 + 4e-8 + 9e-10)
   const ld want = 0.0225L + 0.5L * (40000.0L / 7.0L) * 5.09e-8L;
-  EXPECT_NEAR(contact_energy(kKn, kKt, delta, u), (double)want, 1e-15);
+  EXPECT_NEAR(contact_energy(kKn, kKt, delta, u), (double) want, 1e-15);
   // consistent with the forces: dE/ddelta = kn delta, dE/du = kt u
   const double eps = 1e-9;
-  const double dEdd = (contact_energy(kKn, kKt, delta + eps, u) -
-                       contact_energy(kKn, kKt, delta - eps, u)) / (2 * eps);
+  const double dEdd =
+      (contact_energy(kKn, kKt, delta + eps, u) - contact_energy(kKn, kKt, delta - eps, u)) /
+      (2 * eps);
   EXPECT_NEAR(dEdd / (kKn * delta), 1.0, 1e-5);
   double up[3] = {u[0], u[1] + eps, u[2]}, um[3] = {u[0], u[1] - eps, u[2]};
-  const double dEdu = (contact_energy(kKn, kKt, delta, up) - contact_energy(kKn, kKt, delta, um)) /
-      (2 * eps);
+  const double dEdu =
+      (contact_energy(kKn, kKt, delta, up) - contact_energy(kKn, kKt, delta, um)) / (2 * eps);
   EXPECT_NEAR(dEdu / (kKt * u[1]), 1.0, 1e-5);
   const double zero[3] = {0.0, 0.0, 0.0};
   EXPECT_EQ(contact_energy(kKn, kKt, 0.0, zero), 0.0);
@@ -386,8 +387,7 @@ TEST(Repulsion, EqualsPowerLaw)
     }
   }
   // halving the gap multiplies the force by 2^(5/4)
-  EXPECT_NEAR(repulsion_force(1.0, 5e-4) / repulsion_force(1.0, 1e-3), std::pow(2.0, 1.25),
-              1e-14);
+  EXPECT_NEAR(repulsion_force(1.0, 5e-4) / repulsion_force(1.0, 1e-3), std::pow(2.0, 1.25), 1e-14);
   EXPECT_DOUBLE_EQ(repulsion_force(2.0, 1.0), 2.0);
   EXPECT_DOUBLE_EQ(repulsion_force(1.0, 16.0), 1.0 / 32.0);
 }

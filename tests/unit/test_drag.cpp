@@ -56,10 +56,10 @@ TEST(StreamingFlow, IsLammpsStreamingVelocityInFractionalCoordinates)
     const double d[3] = {x.x - boxlo[0], x.y - boxlo[1], x.z - boxlo[2]};
     const double lamda[3] = {h_inv[0] * d[0] + h_inv[5] * d[1] + h_inv[4] * d[2],
                              h_inv[1] * d[1] + h_inv[3] * d[2], h_inv[2] * d[2]};
-    const double stream[3] = {
-        h_rate[0] * lamda[0] + h_rate[5] * lamda[1] + h_rate[4] * lamda[2] + h_ratelo[0],
-        h_rate[1] * lamda[1] + h_rate[3] * lamda[2] + h_ratelo[1],
-        h_rate[2] * lamda[2] + h_ratelo[2]};
+    const double stream[3] = {h_rate[0] * lamda[0] + h_rate[5] * lamda[1] + h_rate[4] * lamda[2] +
+                                  h_ratelo[0],
+                              h_rate[1] * lamda[1] + h_rate[3] * lamda[2] + h_ratelo[1],
+                              h_rate[2] * lamda[2] + h_ratelo[2]};
     const Vec3 u = flow_velocity(flow, x);
     for (int k = 0; k < 3; k++) EXPECT_NEAR(component(u, k), stream[k], 1e-14) << k;
   }

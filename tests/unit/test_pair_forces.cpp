@@ -22,12 +22,30 @@ typedef long double ld;
 struct V3 {
   ld x, y, z;
 };
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 operator*(ld s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-ld dotl(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 crossl(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-V3 wide(const Vec3 &a) { return {a.x, a.y, a.z}; }
+V3 operator+(V3 a, V3 b)
+{
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+V3 operator-(V3 a, V3 b)
+{
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+V3 operator*(ld s, V3 a)
+{
+  return {s * a.x, s * a.y, s * a.z};
+}
+ld dotl(V3 a, V3 b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+V3 crossl(V3 a, V3 b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+V3 wide(const Vec3 &a)
+{
+  return {a.x, a.y, a.z};
+}
 
 struct Reference {
   V3 force, torque_i, torque_j, history;
@@ -43,10 +61,9 @@ struct Reference {
        tangent plane at its length and incremented by v_t dt
      F_rep = k_rep h_eff^(-5/4) n
      T_i = T_pump - a_i n x F_t,total,  T_j = -T_pump - a_j n x F_t,total            */
-Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
-                         const PairCoefficients &c, Lubrication level, PumpForm form,
-                         Series series, ld dt, bool update_history,
-                         ShearVelocity shear_velocity = ShearVelocity::Surface,
+Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u, const PairCoefficients &c,
+                         Lubrication level, PumpForm form, Series series, ld dt,
+                         bool update_history, ShearVelocity shear_velocity = ShearVelocity::Surface,
                          bool lubricate_overlaps = true)
 {
   using namespace reference;
@@ -63,10 +80,13 @@ Reference reference_pair(ld ai, ld aj, V3 del, V3 vr, V3 wi, V3 wj, V3 u,
     sq = jo ? ref_squeeze_jo(di, dj, h_eff)
             : 0.5L * (ref_squeeze(di, dj, h_eff) + ref_squeeze(dj, di, h_eff));
   if (level == Lubrication::Full) {
-    sh = jo ? ref_shear_jo(di, dj, h_eff) : 0.5L * (ref_shear(di, dj, h_eff) + ref_shear(dj, di, h_eff));
-    pu = (form == PumpForm::Seed)
-        ? 0.5L * (di * di * di * ref_pump_seed(di, dj, h_eff) + dj * dj * dj * ref_pump_seed(dj, di, h_eff))
-        : 0.5L * (di * di * di * ref_pump_kk(di, dj, h_eff) + dj * dj * dj * ref_pump_kk(dj, di, h_eff));
+    sh = jo ? ref_shear_jo(di, dj, h_eff)
+            : 0.5L * (ref_shear(di, dj, h_eff) + ref_shear(dj, di, h_eff));
+    pu = (form == PumpForm::Seed) ? 0.5L *
+            (di * di * di * ref_pump_seed(di, dj, h_eff) +
+             dj * dj * dj * ref_pump_seed(dj, di, h_eff))
+                                  : 0.5L *
+            (di * di * di * ref_pump_kk(di, dj, h_eff) + dj * dj * dj * ref_pump_kk(dj, di, h_eff));
   }
   if (h < 0 && !lubricate_overlaps) sq = sh = pu = 0;
   const ld six_pi_eta = 6 * PI_L * c.eta;
@@ -146,8 +166,8 @@ PairStep step_of(Lubrication level, PumpForm form, bool update_history,
                  ShearVelocity shear_velocity = ShearVelocity::Surface,
                  bool lubricate_overlaps = true, GapScale gap_scale = GapScale::Absolute)
 {
-  return {level, form, series, shear_velocity, lubricate_overlaps, Vec3{0.0, 0.0, 0.0}, 0.1, 1e-3,
-          update_history, gap_scale};
+  return {level, form, series,         shear_velocity, lubricate_overlaps, Vec3{0.0, 0.0, 0.0},
+          0.1,   1e-3, update_history, gap_scale};
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)
@@ -170,31 +190,31 @@ TEST(PairForces, MatchTheNotesTranscription)
   for (const Lubrication level : {Lubrication::None, Lubrication::Squeeze, Lubrication::Full})
     for (const PumpForm form : {PumpForm::Seed, PumpForm::KimKarrila})
       for (const Series series : {Series::Paper, Series::JeffreyOnishi})
-      for (const double krep : {0.0, 1e-6})
-        for (const bool update_history : {true, false}) {
-          PairCoefficients c = BASE;
-          c.krep = krep;
-          const PairStep step = step_of(level, form, update_history, series);
-          const PairModel m = model_of(c, 0.43, 0.6, step);
-          for (int k = 0; k < 100; k++, trial++) {
-            const RandomPair p = random_pair(gen, 0.43, 0.6);
-            const PairResult<double> got = pair_forces(p.state(), m, step);
-            const Reference want = reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi),
-                                                  wide(p.wj), wide(p.u), c, level, form,
-                                                  series, step.dt, update_history);
-            EXPECT_EQ(got.contact, want.contact) << "trial " << trial;
-            expect_close(got.force, want.force, 1e-11, "force", trial);
-            expect_close(got.torque_i, want.torque_i, 1e-11, "torque_i", trial);
-            expect_close(got.torque_j, want.torque_j, 1e-11, "torque_j", trial);
-            expect_close(got.history, want.history, 1e-11, "history", trial);
-            const double h = std::sqrt(dot(p.del, p.del)) - p.ai - p.aj;
-            EXPECT_EQ(got.too_deep, -h > 0.1 * 2 * 0.43);
-            contacts += (h < 0.0);
-            below_hmin += (h > 0.0 && h < c.hmin);
-            lubricated += (h > c.hmin);
-            sliding += (h < 0.0) && (c.kt * std::sqrt(dot(p.u, p.u)) > c.mu * c.kn * -h);
+        for (const double krep : {0.0, 1e-6})
+          for (const bool update_history : {true, false}) {
+            PairCoefficients c = BASE;
+            c.krep = krep;
+            const PairStep step = step_of(level, form, update_history, series);
+            const PairModel m = model_of(c, 0.43, 0.6, step);
+            for (int k = 0; k < 100; k++, trial++) {
+              const RandomPair p = random_pair(gen, 0.43, 0.6);
+              const PairResult<double> got = pair_forces(p.state(), m, step);
+              const Reference want =
+                  reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj),
+                                 wide(p.u), c, level, form, series, step.dt, update_history);
+              EXPECT_EQ(got.contact, want.contact) << "trial " << trial;
+              expect_close(got.force, want.force, 1e-11, "force", trial);
+              expect_close(got.torque_i, want.torque_i, 1e-11, "torque_i", trial);
+              expect_close(got.torque_j, want.torque_j, 1e-11, "torque_j", trial);
+              expect_close(got.history, want.history, 1e-11, "history", trial);
+              const double h = std::sqrt(dot(p.del, p.del)) - p.ai - p.aj;
+              EXPECT_EQ(got.too_deep, -h > 0.1 * 2 * 0.43);
+              contacts += (h < 0.0);
+              below_hmin += (h > 0.0 && h < c.hmin);
+              lubricated += (h > c.hmin);
+              sliding += (h < 0.0) && (c.kt * std::sqrt(dot(p.u, p.u)) > c.mu * c.kn * -h);
+            }
           }
-        }
   EXPECT_GT(contacts, 1000);
   EXPECT_GT(sliding, 200);
   EXPECT_LT(sliding, contacts - 200);
@@ -210,17 +230,16 @@ TEST(PairForces, OptionsMatchTheNotesTranscription)
   int changed = 0, trial = 0;
   for (const ShearVelocity shear : {ShearVelocity::Surface, ShearVelocity::Centre})
     for (const bool overlaps : {true, false}) {
-      const PairStep step = step_of(Lubrication::Full, PumpForm::Seed, true, Series::Paper, shear,
-                                    overlaps);
+      const PairStep step =
+          step_of(Lubrication::Full, PumpForm::Seed, true, Series::Paper, shear, overlaps);
       const PairStep plain = step_of(Lubrication::Full, PumpForm::Seed, true);
       const PairModel m = model_of(BASE, 0.43, 0.6, step);
       for (int k = 0; k < 200; k++, trial++) {
         const RandomPair p = random_pair(gen, 0.43, 0.6);
         const PairResult<double> got = pair_forces(p.state(), m, step);
-        const Reference want =
-            reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj),
-                           wide(p.u), BASE, Lubrication::Full, PumpForm::Seed, Series::Paper,
-                           step.dt, true, shear, overlaps);
+        const Reference want = reference_pair(
+            p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj), wide(p.u), BASE,
+            Lubrication::Full, PumpForm::Seed, Series::Paper, step.dt, true, shear, overlaps);
         // (the torques cancel more with the centres' velocity: 1e-10 of their size)
         expect_close(got.force, want.force, 1e-11, "force", trial);
         expect_close(got.torque_i, want.torque_i, 1e-10, "torque_i", trial);
@@ -259,10 +278,9 @@ TEST(PairForces, GapScaleDiameterIsTheAbsoluteModelAtScaledLengths)
       p.del = (ai + aj + 0.8e-3) * n;
     }
     const PairResult<double> got = pair_forces(p.state(), m, scaled);
-    const Reference want =
-        reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi), wide(p.wj), wide(p.u),
-                       at_lengths, Lubrication::Full, PumpForm::Seed, Series::JeffreyOnishi,
-                       scaled.dt, true);
+    const Reference want = reference_pair(p.ai, p.aj, wide(p.del), wide(p.vr), wide(p.wi),
+                                          wide(p.wj), wide(p.u), at_lengths, Lubrication::Full,
+                                          PumpForm::Seed, Series::JeffreyOnishi, scaled.dt, true);
     expect_close(got.force, want.force, 1e-11, "force", trial);
     expect_close(got.torque_i, want.torque_i, 1e-11, "torque_i", trial);
     if (trial % 2) {    // absolute: regularised at h_min 1e-3, a weaker squeeze
@@ -369,8 +387,8 @@ TEST(PairForces, EqualAndOppositeUnderSwap)
   for (int trial = 0; trial < 200; trial++) {
     const RandomPair p = random_pair(gen, 0.43, 0.6);
     const PairState<double> ij = p.state();
-    const PairState<double> ji = {(-1.0) * ij.del, ij.rsq, (-1.0) * ij.vr, ij.wsum,
-                                  (-1.0) * ij.dw, (-1.0) * ij.history};
+    const PairState<double> ji = {(-1.0) * ij.del, ij.rsq,         (-1.0) * ij.vr,
+                                  ij.wsum,         (-1.0) * ij.dw, (-1.0) * ij.history};
     const PairResult<double> a = pair_forces(ij, mij, step), b = pair_forces(ji, mji, step);
     const V3 minus_force = wide((-1.0) * b.force);
     expect_close(a.force, minus_force, 1e-14, "force", trial);
@@ -411,8 +429,8 @@ TEST(PairForcesBatch, EachLaneEqualsTheDoubles)
       for (const bool update_history : {true, false}) {
         PairCoefficients c = BASE;
         c.krep = krep;
-        const PairStep step = step_of(level, PumpForm::KimKarrila, update_history,
-                                      Series::JeffreyOnishi);
+        const PairStep step =
+            step_of(level, PumpForm::KimKarrila, update_history, Series::JeffreyOnishi);
         const PairModel m = model_of(c, 0.43, 0.6, step);
         for (int trial = 0; trial < 200; trial++) {
           PairState<double> one[BATCH_WIDTH];

@@ -97,8 +97,7 @@ TEST(Series, EqualSpheresHandValues)
 {
   const double L = std::log(100.0);
   // squeeze: 1/4/xi + 9/40 L + 9/336 xi L
-  EXPECT_NEAR(squeeze_series(1.0, 1.0, 1e-2, L), 25.0 + 0.225 * L + 9.0 / 336.0 * 1e-2 * L,
-              1e-13);
+  EXPECT_NEAR(squeeze_series(1.0, 1.0, 1e-2, L), 25.0 + 0.225 * L + 9.0 / 336.0 * 1e-2 * L, 1e-13);
   // shear: 4*5/(15*8) L + 0 (the xi L coefficient 16-45+58-45+16 vanishes)
   EXPECT_NEAR(shear_series(1.0, 1.0, 1e-2, L), L / 6.0, 1e-14);
   // seed pump: 5/40 L + 125/2000 xi L
@@ -130,9 +129,7 @@ TEST(Series, ReynoldsLimitEqualSpheres)
       const double xiL = xi * std::log(1.0 / xi);
       // shrinks like h ln h with the right prefactor
       EXPECT_NEAR(d / xiL, 0.9, 0.15 * xi + 1e-9) << "a=" << a << " xi=" << xi;
-      if (xi <= 1e-4) {
-        EXPECT_LT(d, 1e-3) << "a=" << a << " xi=" << xi;
-      }
+      if (xi <= 1e-4) { EXPECT_LT(d, 1e-3) << "a=" << a << " xi=" << xi; }
     }
   }
 }
@@ -169,10 +166,12 @@ TEST(PairResistance, UnequalIsMeanOfBothSides)
       const double h = g * ai;
       const ld sq = 0.5L * (ref_squeeze(di, dj, h) + ref_squeeze(dj, di, h));
       const ld sh = 0.5L * (ref_shear(di, dj, h) + ref_shear(dj, di, h));
-      const ld pu_seed = 0.5L * (std::pow((ld)di, 3) * ref_pump_seed(di, dj, h) +
-                                 std::pow((ld)dj, 3) * ref_pump_seed(dj, di, h));
-      const ld pu_kk = 0.5L * (std::pow((ld)di, 3) * ref_pump_kk(di, dj, h) +
-                               std::pow((ld)dj, 3) * ref_pump_kk(dj, di, h));
+      const ld pu_seed = 0.5L *
+          (std::pow((ld) di, 3) * ref_pump_seed(di, dj, h) +
+           std::pow((ld) dj, 3) * ref_pump_seed(dj, di, h));
+      const ld pu_kk = 0.5L *
+          (std::pow((ld) di, 3) * ref_pump_kk(di, dj, h) +
+           std::pow((ld) dj, 3) * ref_pump_kk(dj, di, h));
       const Resistance rs =
           pair_resistance(ai, aj, h, Lubrication::Full, PumpForm::Seed, Series::Paper);
       const Resistance rk =
@@ -185,7 +184,7 @@ TEST(PairResistance, UnequalIsMeanOfBothSides)
       EXPECT_LT(rel(rk.pump, pu_kk), kRelTol) << "h/a=" << g;
       // the leading, singular squeeze term is the symmetric a*^2/h; the rest is
       // O(ln(1/xi)) and so a fraction O(xi ln(1/xi)) of it
-      const ld astar = ai * (ld)aj / (ai + (ld)aj);
+      const ld astar = ai * (ld) aj / (ai + (ld) aj);
       EXPECT_NEAR(static_cast<double>(rs.squeeze * h / (astar * astar)), 1.0,
                   1.5 * g * std::log(1.0 / g))
           << "h/a=" << g;

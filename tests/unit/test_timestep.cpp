@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 
 using namespace LubContact;
 
@@ -38,9 +38,9 @@ struct Oscillator {
 };
 
 struct RunResult {
-  double max_amp;      // max over the run of |x|/X + |v|/Vs
+  double max_amp;    // max over the run of |x|/X + |v|/Vs
   double final_amp;
-  long steps;          // steps done (stops early once it has blown up)
+  long steps;    // steps done (stops early once it has blown up)
 };
 
 // Amplitude measured in the oscillator's natural scales.
@@ -53,7 +53,9 @@ RunResult run(double m, double k, double c, double dt, long nsteps, double blowu
   else
     o.setup(0.0, 1.0);    // no spring: only the velocity matters
   // |x| + |v|/omega with a spring; |v| without one (x then just coasts to rest)
-  auto amp = [&]() { return (k > 0) ? std::fabs(o.x) + std::fabs(o.v) / omega : std::fabs(o.v); };
+  auto amp = [&]() {
+    return (k > 0) ? std::fabs(o.x) + std::fabs(o.v) / omega : std::fabs(o.v);
+  };
   RunResult r{amp(), 0.0, 0};
   for (long s = 0; s < nsteps; s++) {
     o.step();
@@ -207,9 +209,7 @@ TEST(CriticalTimestep, VerletBoundedJustBelowGrowsJustAbove)
       const RunResult r = run(m, k, c, f * dtc, N);
       EXPECT_EQ(r.steps, N);
       EXPECT_LT(r.max_amp, 10.0) << "zeta=" << zeta << " dt/dt_c=" << f;
-      if (zeta > 0) {
-        EXPECT_LT(r.final_amp, 1e-3) << "zeta=" << zeta << " dt/dt_c=" << f;
-      }
+      if (zeta > 0) { EXPECT_LT(r.final_amp, 1e-3) << "zeta=" << zeta << " dt/dt_c=" << f; }
     }
     for (double f : {1.001, 1.05}) {
       const RunResult r = run(m, k, c, f * dtc, N);
@@ -239,8 +239,8 @@ TEST(CriticalTimestep, MatchesMeasuredVerletBoundary)
     const double c = 2.0 * m * omega * zeta;
     const double dtc = critical_timestep(m, k, c);
     const double dtm = measured_stability_limit(m, k, c, dtc);
-    EXPECT_NEAR(dtm / dtc, 1.0, 1e-8) << "zeta=" << zeta << " measured " << dtm
-                                      << " formula " << dtc;
+    EXPECT_NEAR(dtm / dtc, 1.0, 1e-8)
+        << "zeta=" << zeta << " measured " << dtm << " formula " << dtc;
   }
   // and without a spring
   const double dtc0 = critical_timestep(m, 0.0, 3.0);
@@ -254,8 +254,16 @@ namespace {
 
 PairStep settings(Lubrication level = Lubrication::Full, GapScale scale = GapScale::Absolute)
 {
-  return {level, PumpForm::Seed, Series::JeffreyOnishi, ShearVelocity::Surface, true,
-          {0.0, 0.0, 0.0}, 0.1, 1e-4, true, scale};
+  return {level,
+          PumpForm::Seed,
+          Series::JeffreyOnishi,
+          ShearVelocity::Surface,
+          true,
+          {0.0, 0.0, 0.0},
+          0.1,
+          1e-4,
+          true,
+          scale};
 }
 
 // eta h_min h_max k_n k_t mu_p k_rep
@@ -294,8 +302,7 @@ TEST(StableTimestep, TheRepulsionStiffensTheNormalMode)
   const double krep = 1e-3, h = 1e-3, eps = 1e-9;
   const double stiffness =
       (repulsion_force(krep, h - eps) - repulsion_force(krep, h + eps)) / (2 * eps);
-  const TimestepLimit limit =
-      stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3, krep), settings());
+  const TimestepLimit limit = stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3, krep), settings());
   EXPECT_EQ(limit.mode, TimestepMode::Normal);
   EXPECT_NEAR(limit.dt * std::sqrt((2e4 + stiffness) / MEFF) / 2.0, 1.0, 1e-6);
   EXPECT_LT(limit.dt, stable_timestep(MI, AI, MJ, AJ, springs(2e4, 1e3), settings()).dt);

@@ -14,12 +14,14 @@
 #include "compute_lubcontact_micro.h"
 #include "compute_lubcontact_stress.h"
 #include "fix_lubcontact_drag.h"
+#include "fix_lubcontact_shear_stress.h"
 #include "pair_lubcontact.h"
 
 // X(style name, class)
 #define LUBCONTACT_PAIR_STYLES(X) X(lubcontact, PairLubContact)
 #define LUBCONTACT_COMPUTE_STYLES(X) \
   X(lubcontact/stress, ComputeLubContactStress) X(lubcontact/micro, ComputeLubContactMicro)
-#define LUBCONTACT_FIX_STYLES(X) X(lubcontact/drag, FixLubContactDrag)
+#define LUBCONTACT_FIX_STYLES(X) \
+  X(lubcontact/drag, FixLubContactDrag) X(lubcontact/shear_stress, FixLubContactShearStress)
 
 #endif

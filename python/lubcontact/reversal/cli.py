@@ -159,6 +159,11 @@ def main(argv=None):
                         help="the rate after reversal follows the strain (default: the "
                              "scale's; ramp_strain, ramp_floor, ramp_stiffness and post_rate "
                              "go through --override)")
+    parser.add_argument("--control", choices=("rate", "stress"), default="rate",
+                        help="what the deck imposes: the shear rate (default) or the shear "
+                             "stress (fix lubcontact/shear_stress; in.reversal -var control "
+                             "stress, its target the pre-shear's steady stress unless "
+                             "--override stress_target VALUE)")
     parser.add_argument("--realisations", type=int, default=None,
                         help="realisations per rate or case (default: the scale's)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -190,7 +195,13 @@ def main(argv=None):
         settings["realisations"] = args.realisations
     if args.ramp:
         settings["ramp"] = args.ramp == "yes"
+    if args.control == "stress":
+        if args.ramp == "yes":
+            raise SystemExit("reversal: --control stress sets the rate itself; it takes no --ramp yes")
+        settings["ramp"] = False
     extra = apply_overrides(settings, args.override)
+    if args.control == "stress":
+        extra = ["-var", "control", "stress"] + extra
     os.makedirs(args.out, exist_ok=True)
     if args.cost:
         cost = measure_cost(settings, args.out)

@@ -264,11 +264,13 @@ void FixLubContactShearStress::post_force(int /*vflag*/)
     const double tol = 1e-9 * (std::fabs(flip_length) + std::fabs(tilt_run));
     if (domain->h_rate[tilt_index] != hrate_given || std::fabs(off) > tol)
       error->all(FLERR,
-                 "{}: fix deform does not take its {} tilt from this fix (rate {} where {} "
-                 "was given): use 'fix deform 1 {} variable v_tilt v_hrate remap v' with "
-                 "'variable tilt equal f_{}[3]' and 'variable hrate equal f_{}[4]', and no "
-                 "'run ... start/stop'",
-                 WHERE, component, domain->h_rate[tilt_index], hrate_given, component, id, id);
+                 "{}: fix deform does not take its {} tilt from this fix (at step {} the tilt "
+                 "is {} where {} was expected, its rate {} where {} was given): use 'fix deform "
+                 "1 {} variable v_tilt v_hrate remap v' with 'variable tilt equal f_{}[3]' and "
+                 "'variable hrate equal f_{}[4]', and no 'run ... start/stop'",
+                 WHERE, component, update->ntimestep, domain->h[tilt_index],
+                 tilt_begin + tilt_run, domain->h_rate[tilt_index], hrate_given, component, id,
+                 id);
   }
 
   // the step just made had the rate given at the last one

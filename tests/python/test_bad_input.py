@@ -70,6 +70,23 @@ def drag(args, *before):
     return deck(extra=list(before) + [f"fix drag all lubcontact/drag {args}"], run="run 1")
 
 
+SS_WIRING = ["variable tilt equal f_ss[3]", "variable hrate equal f_ss[4]"]
+SS_DEFORM = "fix D all deform 1 xy variable v_tilt v_hrate remap v"
+
+
+def shear_stress(args, *before, deform=SS_DEFORM, triclinic=True, pair=True):
+    """fix lubcontact/shear_stress with args, driving fix deform (valid as given);
+    pair False: pair_style zero, for the fix's own check of remap (pair
+    lubcontact's comes first)."""
+    lines = ["change_box all triclinic"] if triclinic else []
+    lines += list(before) + ["fix nve all nve/sphere", f"fix ss all lubcontact/shear_stress {args}"]
+    lines += SS_WIRING + ([deform] if deform else [])
+    if not pair:
+        return deck(pair_style="pair_style zero 3.0", pair_coeff="pair_coeff * *", extra=lines,
+                    run="run 3")
+    return deck(extra=lines, run="run 3")
+
+
 def with_commands(*commands):
     return deck(extra=list(commands))
 
@@ -90,6 +107,8 @@ PC = "pair_coeff (lubcontact)"
 PS = "pair_style lubcontact"
 CM = "compute lubcontact/micro"
 FD = "fix lubcontact/drag"
+FS = "fix lubcontact/shear_stress"
+SS_OK = "0.01 tau 0.01 rate0 0.01"
 FILE = f"{PC}: file bad.lubcontact"
 COLUMNS = "'name eta h_min h_max k_n k_t mu_p k_rep'"
 OVERLAP = "a fraction of the smaller diameter"
@@ -280,6 +299,60 @@ CASES = [
     ("drag unknown", drag("drag 2"),
      f"{FD}: unknown keyword drag (expected eta, scale, rotation or origin)"),
 
+    # ---- fix lubcontact/shear_stress
+    ("shear_stress no target", deck(extra=["fix ss all lubcontact/shear_stress"]),
+     f"{FS}: expected 'fix ID group lubcontact/shear_stress target keyword value ...' "
+     "(target: a number or v_name)"),
+    ("shear_stress target 1e400", shear_stress("1e400 tau 0.01 rate0 0.01"),
+     f"{FS}: target must be finite (or v_name), got inf {INF}"),
+    ("shear_stress target soft", shear_stress("soft tau 0.01 rate0 0.01"),
+     f"{FS}: target must be a number, got 'soft'"),
+    ("shear_stress target variable inf", shear_stress("v_t tau 0.01 rate0 0.01",
+                                                      "variable t equal 1e300*1e300"),
+     f"{FS}: target (variable t) must be finite, got inf {INF}"),
+    ("shear_stress target variable missing", shear_stress("v_none tau 0.01 rate0 0.01"),
+     f"{FS}: variable none (the target) does not exist"),
+    ("shear_stress target atom variable", shear_stress("v_t tau 0.01 rate0 0.01",
+                                                       "variable t atom 1.0"),
+     f"{FS}: variable t (the target) must be equal-style"),
+    ("shear_stress no tau", shear_stress("0.01 rate0 0.01"),
+     f"{FS}: keyword tau (the controller's time constant) is required"),
+    ("shear_stress tau 0", shear_stress("0.01 tau 0 rate0 0.01"),
+     f"{FS}: tau must be > 0 (a time), got 0"),
+    ("shear_stress tau below dt", shear_stress("0.01 tau 0.002 rate0 0.01"),
+     f"{FS}: tau 0.002 is below the timestep 0.005: each correction would overshoot (and "
+     "diverge for tau <= dt/2); raise tau to at least the timestep (10 or more timesteps "
+     "settle without oscillation, docs/fix_lubcontact_shear_stress.rst)"),
+    ("shear_stress no rate0 nor eta", shear_stress("0.01 tau 0.01"),
+     f"{FS}: with rate0 0 (the default) the first step has no viscosity to go by: give rate0 "
+     "(a non-zero starting rate) or eta (the expected sigma/rate)"),
+    ("shear_stress eta -1", shear_stress(SS_OK + " eta -1"), f"{FS}: eta must be > 0, got -1"),
+    ("shear_stress rate0 above rate_max", shear_stress("0.01 tau 0.01 rate0 2 rate_max 1"),
+     f"{FS}: rate0 2 exceeds rate_max 1"),
+    ("shear_stress component xx", shear_stress(SS_OK + " component xx"),
+     f"{FS}: component must be a shear (tilt) component, xy, xz or yz, not xx"),
+    ("shear_stress affine maybe", shear_stress(SS_OK + " affine maybe"),
+     f"{FS}: affine must be yes or no, not maybe"),
+    ("shear_stress unknown", shear_stress(SS_OK + " gain 2"),
+     f"{FS}: unknown keyword gain (expected component, tau, rate0, eta, eta_min, rate_max or "
+     "affine)"),
+    ("shear_stress no value", shear_stress(SS_OK + " tau"), f"{FS}: keyword tau needs a value"),
+    ("shear_stress orthogonal box", shear_stress(SS_OK, triclinic=False, deform=None),
+     f"{FS}: the box must be triclinic (region prism, or change_box all triclinic): the shear "
+     "is a change of its xy tilt"),
+    ("shear_stress no fix deform", shear_stress(SS_OK, deform=None),
+     f"{FS}: no fix deform: the rate is applied by 'fix deform 1 xy variable v_tilt v_hrate "
+     "remap v' with 'variable tilt equal f_ss[3]' and 'variable hrate equal f_ss[4]'"),
+    ("shear_stress remap x", shear_stress(SS_OK + " eta_min 0.1", pair=False,
+                                            deform=SS_DEFORM.replace("remap v", "remap x")),
+     f"{FS}: fix deform must use 'remap v' (not remap x or none): the shear reaches the spheres "
+     "through the ghost atoms' velocities across the sheared boundary"),
+    ("shear_stress deform not wired", shear_stress(SS_OK + " eta 1",
+                                                   deform="fix D all deform 1 xy erate 0.02 remap v"),
+     f"{FS}: fix deform does not take its xy tilt from this fix (at step 2 the tilt is "
+     "0.0019999999999988916 where 0.001 was expected, its rate 0.2 where 0.3 was given): use 'fix deform 1 xy variable v_tilt v_hrate remap v' with 'variable tilt "
+     "equal f_ss[3]' and 'variable hrate equal f_ss[4]', and no 'run ... start/stop'"),
+
     # ---- at run set-up
     ("deform remap x", with_commands("fix D all deform 1 x erate 0.01 remap x"),
      remap_error("x")),
@@ -298,7 +371,7 @@ CASES = [
 # a sample also run on 2 ranks, of each kind of error there is
 ON_TWO_RANKS = ["coeff k_n 1e400", "file non-numeric", "file too short", "file duplicate set",
                 "micro pdf h_lo -1e400", "deform remap x", "initial overlap", "drag eta 1e400",
-                "drag scale variable -1"]
+                "drag scale variable -1", "shear_stress no fix deform", "shear_stress tau below dt"]
 
 ERROR_LINE = re.compile(r"^ERROR(?: on proc \d+)?: (.*) \([^()]*:\d+\)$")
 
@@ -340,6 +413,8 @@ def test_the_valid_decks_run(tmp_path):
     for case_deck in (deck(), base_file, micro("fc_min 0.5 pdf 0 0.05 5"), stress("kinetic yes"),
                       drag("eta 0.1 scale v_s rotation no origin center", "variable s equal 2"),
                       with_commands("fix D all deform 1 x erate 0.01 remap v"),
+                      shear_stress("v_t tau 0.01 rate0 0.01 eta 0.5 eta_min 0.01 rate_max 1 "
+                                   "component xy affine no", "variable t equal 0.01*step"),
                       deck(pair_coeff=f"pair_coeff * * "
                                       f"{os.path.join(POTENTIALS, 'ness_sun.lubcontact')} base")):
         rc, screen, log = run_case(tmp_path, case_deck)

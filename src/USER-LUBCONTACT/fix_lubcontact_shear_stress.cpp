@@ -153,6 +153,9 @@ void FixLubContactShearStress::init()
     if (!input->variable->equalstyle(target_ivar))
       error->all(FLERR, "{}: variable {} (the target) must be equal-style", WHERE, target_var);
   }
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "{}: works with run_style verlet only, not {}", WHERE,
+               update->integrate_style);
   if (!domain->triclinic)
     error->all(FLERR,
                "{}: the box must be triclinic (region prism, or change_box all triclinic): "

@@ -19,14 +19,19 @@ def read_table(path):
     return {name: data[:, k] for k, name in enumerate(header)}
 
 
-def average_tables(tables):
-    """Mean and standard error over realisations run with the same output points."""
+def average_tables(tables, same_strain=True):
+    """Mean and standard error over realisations run with the same output points.
+
+    same_strain False: the points need only be the same rows of the same
+    phases (stress control, whose points end at the first step past a strain,
+    a strain that differs by less than a step between realisations); the
+    strain column is then averaged as well."""
     lengths = {len(t["strain"]) for t in tables}
     if len(lengths) != 1:
         raise ValueError(f"realisations have different numbers of output points: {sorted(lengths)}")
     names = tables[0].keys()
     for t in tables[1:]:
-        if not np.array_equal(t["strain"], tables[0]["strain"]) or \
+        if (same_strain and not np.array_equal(t["strain"], tables[0]["strain"])) or \
                 not np.array_equal(t["phase"], tables[0]["phase"]):
             raise ValueError("realisations have different output points")
     mean = {n: np.mean([t[n] for t in tables], axis=0) for n in names}

@@ -114,7 +114,10 @@ def average_cases(cases, tables, outdir):
     """Ensemble means of every case, written as outdir/mean_<key>.csv; returns {key: mean}."""
     means = {}
     for case in cases:
-        means[case["key"]], _ = analysis.average_tables(tables[case["key"]])
+        words = list(case.get("extra", ()))
+        stress = any(words[k:k + 3] == ["-var", "control", "stress"] for k in range(len(words)))
+        means[case["key"]], _ = analysis.average_tables(tables[case["key"]],
+                                                        same_strain=not stress)
         write_csv(os.path.join(outdir, f"mean_{case['key']}.csv"), means[case["key"]])
     return means
 

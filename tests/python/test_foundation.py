@@ -44,6 +44,7 @@ def test_launcher_help_lists_package_styles():
                          check=True).stdout
     assert "LubContact styles: pair lubcontact" in out
     assert "fix lubcontact/drag" in out
+    assert "fix lubcontact/shear_stress" in out
     pair_section = out[out.index("Pair styles:"):]
     assert "lubcontact" in pair_section.split("Bond styles:")[0]
     assert "lubricate/poly" in pair_section    # the stock styles are listed too

@@ -59,6 +59,7 @@ def test_plugin_load_in_stock_lmp_runs_the_shear_example(tmp_path, nprocs):
     assert "compute style plugin lubcontact/stress" in out
     assert "compute style plugin lubcontact/micro" in out
     assert "fix style plugin lubcontact/drag" in out
+    assert "fix style plugin lubcontact/shear_stress" in out
     assert f"on {nprocs} procs for 200 steps with 200 atoms" in out
     assert "pair lubcontact: estimated largest stable timestep" in out
 
@@ -74,6 +75,7 @@ def test_plugin_load_in_a_plain_python_instance():
     assert plain.has_style("compute", "lubcontact/stress")
     assert plain.has_style("compute", "lubcontact/micro")
     assert plain.has_style("fix", "lubcontact/drag")
+    assert plain.has_style("fix", "lubcontact/shear_stress")
     os.chdir(os.path.join(EXAMPLES, "shear"))
     plain.command("variable strain index 0.002")
     plain.file("in.shear")

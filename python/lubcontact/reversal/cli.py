@@ -88,6 +88,10 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
         pairs = [(f"St {stokes_number(c['rate']):g}", c["dir"]) for c in cases]    # slowest first
         st_table = convergence.write(os.path.join(out, "convergence"), pairs[1:],
                                      (pairs[0][0] + " (the lowest run)", pairs[0][1]))
+    if deck_var(extra, "control") == "stress":
+        from . import stress_figures
+        stress_figures.rate_figure({f"St {stokes_number(r):g}": tables[f"gdot_{r:g}"] for r in rates},
+                                   settings["npoints"], os.path.join(out, "stress_control_rate.png"))
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
                                  figures.snapshots(out), cost,
                                  {r: tables[f"gdot_{r:g}"] for r in rates},

@@ -168,6 +168,37 @@ def draw(result, path):
     return path
 
 
+def rate_figure(tables_by_label, pre_rows, path):
+    """The driver's figure under --control stress: gdot/gdot_ss after reversal
+    against strain, mean and standard error over each case's realisations;
+    tables_by_label {label: [tables]}, pre_rows the rate-controlled points of
+    phase 1 (npoints), gdot_ss the mean rate of the points after them."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for k, (label, tables) in enumerate(tables_by_label.items()):
+        grid = reversed_curve(tables[0], "rate")[0]
+        rows = []
+        for t in tables:
+            gdot_ss = float(np.mean(t["rate"][t["phase"] == 1][pre_rows:]))
+            strain, rate = reversed_curve(t, "rate")
+            rows.append(on_grid(strain, rate / gdot_ss, grid))
+        a = np.array(rows)
+        m = a.mean(axis=0)
+        e = a.std(axis=0, ddof=1) / np.sqrt(len(a)) if len(a) > 1 else np.zeros_like(m)
+        ax.fill_between(grid, m - e, m + e, color=f"C{k}", alpha=0.3, lw=0)
+        ax.plot(grid, m, color=f"C{k}", label=f"{label} ({len(a)} realisations)")
+    ax.set_xscale("log")
+    ax.set_xlabel("strain after reversal")
+    ax.set_ylabel(r"$\dot\gamma / \dot\gamma_{ss}$ (stress control)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("rate_dir")

@@ -20,6 +20,7 @@
 #include "compute.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "input.h"
 #include "modify.h"
@@ -161,7 +162,11 @@ void FixLubContactShearStress::init()
                "{}: the box must be triclinic (region prism, or change_box all triclinic): "
                "the shear is a change of its {} tilt",
                WHERE, component);
-  if (modify->find_fix_by_style("^deform") < 0)
+  // (find_fix_by_style of 29Sep2021 is get_fix_by_style in 4Feb2025: a loop serves both)
+  bool deform = false;
+  for (int i = 0; i < modify->nfix; i++)
+    if (utils::strmatch(modify->fix[i]->style, "^deform")) deform = true;
+  if (!deform)
     error->all(FLERR,
                "{}: no fix deform: the rate is applied by 'fix deform 1 {} variable v_tilt "
                "v_hrate remap v' with 'variable tilt equal f_{}[3]' and 'variable hrate equal "

@@ -127,3 +127,39 @@ def test_a_restart_keeps_the_rate_and_strain(packing, tmp_path):
     assert output(again, 1) == rate
     assert output(again, 2) == strain
     again.close()
+
+
+def controlled_rates(path, L, comm, steps=20):
+    """The fix's rate and strain after each of `steps` steps from the packing."""
+    lmp = new_lammps(comm=comm)
+    lmp.commands_list(shear_commands(path, L, gdot=GDOT, dt=DT))
+    lmp.commands_list([
+        "run 200", "unfix shear",
+        f"fix ss all lubcontact/shear_stress 0.05 tau {TAU} rate0 {GDOT}",
+        "variable tilt equal f_ss[3]", "variable hrate equal f_ss[4]",
+        "fix shear all deform 1 xy variable v_tilt v_hrate remap v flip yes"])
+    values = []
+    for _ in range(steps):
+        lmp.command("run 1")
+        values.append((output(lmp, 1), output(lmp, 2), output(lmp, 5)))
+    lmp.close()
+    return values
+
+
+@pytest.mark.mpi
+def test_two_ranks_give_the_rates_of_one():
+    import os
+    import tempfile
+    from mpi4py import MPI
+    comm = MPI.COMM_WORLD
+    folder = comm.bcast(tempfile.mkdtemp(prefix="lubcontact-ss-") if comm.rank == 0 else None,
+                        root=0)
+    path = os.path.join(folder, "packing.data")
+    L = pack_suspension(path, N=100, phi=0.5, seed=4321, steps=(2000, 1000), comm=comm)
+    comm.Barrier()
+    parallel = controlled_rates(path, L, comm)
+    serial = controlled_rates(path, L, MPI.COMM_SELF)
+    for (rp, sp, tp), (rs, ss, ts) in zip(parallel, serial):
+        assert rp == pytest.approx(rs, rel=1e-9)
+        assert sp == pytest.approx(ss, rel=1e-9)
+        assert tp == pytest.approx(ts, rel=1e-9)

@@ -659,6 +659,48 @@ def test_sampling_print_refuses_a_varying_rate(tmp_path):
             in log.read_text()
 
 
+def test_control_stress_holds_the_pre_shear_stress(tmp_path):
+    rate, _, _ = tiny_reversal(tmp_path, "rate")
+    stress, log, _ = tiny_reversal(tmp_path, "stress", "-var", "control", "stress",
+                                   "-var", "stress_pre_strain", "0.03")
+    a, b = analysis.read_table(str(rate)), analysis.read_table(str(stress))
+    assert list(a) == list(b)
+    for name, column in b.items():
+        assert np.all(np.isfinite(column)), name
+    # phase 1 runs at the rate first, as under rate control, then 3 more
+    # points under stress control at its steady stress (the mean s of its
+    # second half of points)
+    na = int(np.sum(a["phase"] == 1))
+    np.testing.assert_array_equal(a["s"][a["phase"] == 1], b["s"][b["phase"] == 1][:na])
+    target = float(re.search(r"in.reversal: stress_target ([-+0-9.eE]+), the steady stress",
+                             log.read_text()).group(1))
+    s1 = a["s"][a["phase"] == 1]
+    assert target == pytest.approx(np.mean(s1[len(s1) // 2:]), rel=1e-5)
+    assert np.sum(b["phase"] == 1) == na + 3
+    # phase 3: the strain reaches every target point, the rate is the fix's
+    rev = b["phase"] == 3
+    assert np.all(np.diff(b["strain"][rev]) >= 0) and b["strain"][rev][-1] >= 0.12
+    assert np.all(b["rate"][rev] > 0) and not np.all(b["rate"][rev] == 1.0)
+    assert "reversal: done" in log.read_text()
+
+
+def test_control_stress_refuses_what_it_cannot_do(tmp_path):
+    cases = [(("-var", "stress_target", "-0.1"),
+              "in.reversal: stress_target must be > 0 (the stress of the pre-shear, in its "
+              "direction; phase 3 holds -stress_target), not -0.1"),
+             (("-var", "ramp", "yes"), "in.reversal: control stress sets the rate itself"),
+             (("-var", "sampling", "print"), "in.reversal: control stress needs sampling runs"),
+             (("-var", "model", "stock"), "in.reversal: control stress needs model lubcontact")]
+    for words, text in cases:
+        _, log, done = tiny_reversal(tmp_path, "bad", "-var", "control", "stress", *words,
+                                     check=False)
+        assert done.returncode != 0
+        assert text in log.read_text(), words
+    _, log, done = tiny_reversal(tmp_path, "bad", "-var", "control", "strain", check=False)
+    assert done.returncode != 0
+    assert "in.reversal: control is strain; expected rate or stress" in log.read_text()
+
+
 def test_stock_model_writes_the_columns_it_can_measure(tmp_path):
     stock, log, _ = tiny_reversal(tmp_path, "stock", "-var", "model", "stock")
     ours, _, _ = tiny_reversal(tmp_path, "ours")

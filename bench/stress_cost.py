@@ -36,7 +36,7 @@ def deck(variant, data, steps, dt=0.001, warmup=200):
         "fix move all nve/sphere", "compute stress all lubcontact/stress"]
     if variant == "stress":
         lines += ["fix shear all deform 1 xy erate 0.01 remap v flip yes",
-                  "fix avg all ave/time 1 1 1 c_stress[1][4] ave running",
+                  "variable sxy equal c_stress[1][4]", "fix avg all ave/time 1 1 1 v_sxy ave running",
                   f"run {warmup}", "variable s0 equal $(f_avg)", "unfix avg", "unfix shear",
                   "fix ss all lubcontact/shear_stress ${s0} tau 0.01 rate0 0.01",
                   "variable tilt equal f_ss[3]", "variable hrate equal f_ss[4]",

@@ -44,9 +44,9 @@ const char *const WHERE = "fix lubcontact/shear_stress";
 // the default rate_max: a strain of 1 % per step, far beyond any rate the
 // package's resolution of a gap (h_min) allows
 constexpr double DEFAULT_STRAIN_PER_STEP = 0.01;
-// the smallest tau, in timesteps, that settled without oscillation in the
-// measurement of the doc page
-constexpr double MEASURED_STABLE_STEPS = 5.0;
+// the smallest tau, in timesteps, that held the stress both in steady shear
+// and after a reversal in the measurements of the doc page
+constexpr double MEASURED_STABLE_STEPS = 10.0;
 // virial component of each tilt index (domain->h: 3 yz, 4 xz, 5 xy)
 int virial_index(int tilt_index)
 {
@@ -187,18 +187,18 @@ void FixLubContactShearStress::init()
   if (update->dt > tau)
     error->all(FLERR,
                "{}: tau {} is below the timestep {}: each correction would overshoot (and "
-               "diverge for tau <= dt/2); raise tau to at least the timestep (5 or more "
-               "timesteps settled without oscillation, docs/fix_lubcontact_shear_stress.rst)",
+               "diverge for tau <= dt/2); raise tau to at least the timestep (10 or more "
+               "timesteps held the stress, docs/fix_lubcontact_shear_stress.rst)",
                WHERE, tau, update->dt);
   // measured (bench/stress_control.py, docs page): a dense suspension answers
   // an affine change of rate 4 to 5 times more strongly than sigma/rate says,
   // so the loop's gain is that much larger than dt/tau
-  if (update->dt * MEASURED_STABLE_STEPS > tau && comm->me == 0)
+  if (update->dt * MEASURED_STABLE_STEPS > tau * (1.0 + 1e-12) && comm->me == 0)
     error->warning(FLERR,
                    "{}: tau {} is under {} timesteps ({}): in a dense suspension (N 400, phi "
-                   "0.54) tau of 1 to 3 timesteps did not hold the stress (the rate "
-                   "alternated from step to step without end), 4 held it with alternating "
-                   "corrections and 5 or more settled; raise tau to at least {}",
+                   "0.54) tau of 1 to 3 timesteps did not hold the stress in steady shear (the "
+                   "rate alternated from step to step without end), and 5 held it there but "
+                   "not after a reversal; raise tau to at least {}",
                    WHERE, tau, MEASURED_STABLE_STEPS, update->dt, MEASURED_STABLE_STEPS * update->dt);
   if (std::fabs(rate) > effective_rate_max())
     error->all(FLERR, "{}: the rate {} exceeds rate_max {}", WHERE, rate, effective_rate_max());

@@ -321,8 +321,8 @@ CASES = [
      f"{FS}: tau must be > 0 (a time), got 0"),
     ("shear_stress tau below dt", shear_stress("0.01 tau 0.002 rate0 0.01"),
      f"{FS}: tau 0.002 is below the timestep 0.005: each correction would overshoot (and "
-     "diverge for tau <= dt/2); raise tau to at least the timestep (5 or more timesteps "
-     "settled without oscillation, docs/fix_lubcontact_shear_stress.rst)"),
+     "diverge for tau <= dt/2); raise tau to at least the timestep (10 or more timesteps "
+     "held the stress, docs/fix_lubcontact_shear_stress.rst)"),
     ("shear_stress no rate0 nor eta", shear_stress("0.01 tau 0.01"),
      f"{FS}: with rate0 0 (the default) the first step has no viscosity to go by: give rate0 "
      "(a non-zero starting rate) or eta (the expected sigma/rate)"),

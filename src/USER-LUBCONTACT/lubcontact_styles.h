@@ -14,6 +14,7 @@
 #include "compute_lubcontact_micro.h"
 #include "compute_lubcontact_stress.h"
 #include "fix_lubcontact_drag.h"
+#include "fix_lubcontact_shear_stress.h"
 #include "pair_lubcontact.h"
 
 // X(style name, class); the names are stringified (#name), so clang-format
@@ -22,7 +23,8 @@
 #define LUBCONTACT_PAIR_STYLES(X) X(lubcontact, PairLubContact)
 #define LUBCONTACT_COMPUTE_STYLES(X) \
   X(lubcontact/stress, ComputeLubContactStress) X(lubcontact/micro, ComputeLubContactMicro)
-#define LUBCONTACT_FIX_STYLES(X) X(lubcontact/drag, FixLubContactDrag)
+#define LUBCONTACT_FIX_STYLES(X) \
+  X(lubcontact/drag, FixLubContactDrag) X(lubcontact/shear_stress, FixLubContactShearStress)
 // clang-format on
 
 #endif

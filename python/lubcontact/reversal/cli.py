@@ -119,6 +119,10 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
         pairs = [(f"St {stokes_number(c['rate']):g}", c["dir"]) for c in cases]    # slowest first
         st_table = convergence.write(os.path.join(out, "convergence"), pairs[1:],
                                      (pairs[0][0] + " (the lowest run)", pairs[0][1]))
+    if deck_var(extra, "control") == "stress":
+        from . import stress_figures
+        stress_figures.rate_figure({f"St {stokes_number(r):g}": tables[f"gdot_{r:g}"] for r in rates},
+                                   settings["npoints"], os.path.join(out, "stress_control_rate.png"))
     return report.figure1_report(by_rate, settings, scale, out, paths, walls,
                                  figures.snapshots(out), cost,
                                  {r: tables[f"gdot_{r:g}"] for r in rates},
@@ -224,6 +228,11 @@ def main(argv=None):
                         help="the rate after reversal follows the strain (default: the "
                              "scale's; ramp_strain, ramp_floor, ramp_stiffness and post_rate "
                              "go through --override)")
+    parser.add_argument("--control", choices=("rate", "stress"), default="rate",
+                        help="what the deck imposes: the shear rate (default) or the shear "
+                             "stress (fix lubcontact/shear_stress; in.reversal -var control "
+                             "stress, its target the pre-shear's steady stress unless "
+                             "--override stress_target VALUE)")
     parser.add_argument("--realisations", type=int, default=None,
                         help="realisations per rate or case (default: the scale's)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -259,7 +268,13 @@ def main(argv=None):
         settings["realisations"] = args.realisations
     if args.ramp:
         settings["ramp"] = args.ramp == "yes"
+    if args.control == "stress":
+        if args.ramp == "yes":
+            raise SystemExit("reversal: --control stress sets the rate itself; it takes no --ramp yes")
+        settings["ramp"] = False
     extra = apply_overrides(settings, args.override)
+    if args.control == "stress":
+        extra = ["-var", "control", "stress"] + extra
     os.makedirs(args.out, exist_ok=True)
     if args.cost:
         cost = measure_cost(settings, args.out)

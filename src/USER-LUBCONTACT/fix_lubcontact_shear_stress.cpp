@@ -57,10 +57,9 @@ enum Output { RATE = 0, STRAIN, TILT_RUN, TILT_RATE, STRESS, TARGET, ETA, NOUTPU
 
 FixLubContactShearStress::FixLubContactShearStress(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), tilt_index(5), flow_dim(0), gradient_dim(1), component("xy"),
-    target_value(0.0), target_ivar(-1), tau(-1.0), rate(0.0), eta_estimate(-1.0),
-    eta_min(-1.0), eta_floor(0.0), rate_max(-1.0), affine(true), strain(0.0), tilt_run(0.0),
-    tilt_begin(0.0), hrate_given(0.0), check_box(false), sigma(0.0), target_now(0.0),
-    press(nullptr)
+    target_value(0.0), target_ivar(-1), tau(-1.0), rate(0.0), eta_estimate(-1.0), eta_min(-1.0),
+    eta_floor(0.0), rate_max(-1.0), affine(true), strain(0.0), tilt_run(0.0), tilt_begin(0.0),
+    hrate_given(0.0), check_box(false), sigma(0.0), target_now(0.0), press(nullptr)
 {
   if (narg < 4)
     error->all(FLERR,
@@ -71,8 +70,8 @@ FixLubContactShearStress::FixLubContactShearStress(LAMMPS *lmp, int narg, char *
   if (target.compare(0, 2, "v_") == 0)
     target_var = target.substr(2);
   else
-    target_value = numeric_argument(error, FLERR, WHERE, "target", target, any_number(),
-                                    "or v_name");
+    target_value =
+        numeric_argument(error, FLERR, WHERE, "target", target, any_number(), "or v_name");
 
   int iarg = 4;
   while (iarg < narg) {
@@ -87,8 +86,7 @@ FixLubContactShearStress::FixLubContactShearStress(LAMMPS *lmp, int narg, char *
       } else if (value == "yz") {
         tilt_index = 3, flow_dim = 1, gradient_dim = 2;
       } else {
-        error->all(FLERR,
-                   "{}: component must be a shear (tilt) component, xy, xz or yz, not {}",
+        error->all(FLERR, "{}: component must be a shear (tilt) component, xy, xz or yz, not {}",
                    WHERE, value);
       }
       component = value;
@@ -180,8 +178,7 @@ void FixLubContactShearStress::init()
                "{}: fix deform must use 'remap v' (not remap x or none): the shear reaches "
                "the spheres through the ghost atoms' velocities across the sheared boundary",
                WHERE);
-  if (!force->pair)
-    error->all(FLERR, "{}: there is no pair style, so no stress to control", WHERE);
+  if (!force->pair) error->all(FLERR, "{}: there is no pair style, so no stress to control", WHERE);
   // the rate law in the Stokes limit: e_{n+1} = (1 - dt/tau) e_n, which
   // alternates in sign for dt > tau and diverges for dt >= 2 tau
   if (update->dt > tau)
@@ -199,7 +196,8 @@ void FixLubContactShearStress::init()
                    "0.54) tau of 1 to 3 timesteps did not hold the stress in steady shear (the "
                    "rate alternated from step to step without end), and 5 held it there but "
                    "not after a reversal; raise tau to at least {}",
-                   WHERE, tau, MEASURED_STABLE_STEPS, update->dt, MEASURED_STABLE_STEPS * update->dt);
+                   WHERE, tau, MEASURED_STABLE_STEPS, update->dt,
+                   MEASURED_STABLE_STEPS * update->dt);
   if (std::fabs(rate) > effective_rate_max())
     error->all(FLERR, "{}: the rate {} exceeds rate_max {}", WHERE, rate, effective_rate_max());
 
@@ -217,8 +215,7 @@ void FixLubContactShearStress::init()
   }
 
   const int icompute = modify->find_compute(press_id);
-  if (icompute < 0)
-    error->all(FLERR, "{}: its compute {} was deleted", WHERE, press_id);
+  if (icompute < 0) error->all(FLERR, "{}: its compute {} was deleted", WHERE, press_id);
   press = modify->compute[icompute];
 }
 
@@ -251,8 +248,7 @@ double FixLubContactShearStress::current_target()
 {
   if (target_ivar < 0) return target_value;
   const double value = input->variable->compute_equal(target_ivar);
-  check_range(error, FLERR, WHERE, "target (variable " + target_var + ")", value,
-              any_number());
+  check_range(error, FLERR, WHERE, "target (variable " + target_var + ")", value, any_number());
   return value;
 }
 
@@ -289,9 +285,8 @@ void FixLubContactShearStress::post_force(int /*vflag*/)
                  "is {} where {} was expected, its rate {} where {} was given): use 'fix deform "
                  "1 {} variable v_tilt v_hrate remap v' with 'variable tilt equal f_{}[3]' and "
                  "'variable hrate equal f_{}[4]', and no 'run ... start/stop'",
-                 WHERE, component, update->ntimestep, domain->h[tilt_index],
-                 tilt_begin + tilt_run, domain->h_rate[tilt_index], hrate_given, component, id,
-                 id);
+                 WHERE, component, update->ntimestep, domain->h[tilt_index], tilt_begin + tilt_run,
+                 domain->h_rate[tilt_index], hrate_given, component, id, id);
   }
 
   // the step just made had the rate given at the last one
@@ -322,8 +317,7 @@ void FixLubContactShearStress::update_rate()
                "{}: the controller is unstable at step {}: the rate would be {} (rate_max {}), "
                "the stress is {} against the target {}: raise tau (now {}, {} timesteps), lower "
                "the target or raise rate_max",
-               WHERE, update->ntimestep, new_rate, limit, sigma, target_now, tau,
-               tau / update->dt);
+               WHERE, update->ntimestep, new_rate, limit, sigma, target_now, tau, tau / update->dt);
 
   if (affine && new_rate != rate) {
     // the fluid follows the change of rate at once: the affine profile about
@@ -342,13 +336,20 @@ void FixLubContactShearStress::update_rate()
 double FixLubContactShearStress::compute_vector(int n)
 {
   switch (n) {
-    case RATE: return rate;
-    case STRAIN: return strain;
-    case TILT_RUN: return tilt_run;
-    case TILT_RATE: return rate * gradient_length();
-    case STRESS: return sigma;
-    case TARGET: return target_now;
-    case ETA: return eta_estimate > 0.0 ? eta_estimate : 0.0;
+    case RATE:
+      return rate;
+    case STRAIN:
+      return strain;
+    case TILT_RUN:
+      return tilt_run;
+    case TILT_RATE:
+      return rate * gradient_length();
+    case STRESS:
+      return sigma;
+    case TARGET:
+      return target_now;
+    case ETA:
+      return eta_estimate > 0.0 ? eta_estimate : 0.0;
   }
   return 0.0;
 }

@@ -46,21 +46,21 @@ class FixLubContactShearStress : public Fix {
   double target_value;       // the target when it is a constant
   std::string target_var;    // equal-style variable giving the target, if any
   int target_ivar;
-  double tau;                // controller time constant
-  double rate;               // the shear rate in effect since the last step
-  double eta_estimate;       // apparent viscosity sigma/rate of the last usable step; <= 0: none
-  double eta_min;            // floor of the apparent viscosity; < 0: pair lubcontact's eta
-  double eta_floor;          // the floor in use
-  double rate_max;           // |rate| above this stops the run; < 0: 0.01 / dt
-  bool affine;               // shift the velocities by each change of the affine profile
-  double strain;             // integral of rate dt since the fix was defined
-  double tilt_run;           // tilt change since the present run began
-  double tilt_begin;         // the tilt at the set-up of the present run
-  double hrate_given;        // the tilt rate given to fix deform at the last step
-  bool check_box;            // whether the box's tilt can be checked this step
-  double sigma;              // the shear stress measured at the last step
-  double target_now;         // the target at the last step
-  std::string press_id;      // internal compute pressure: makes the virial tallied each step
+  double tau;              // controller time constant
+  double rate;             // the shear rate in effect since the last step
+  double eta_estimate;     // apparent viscosity sigma/rate of the last usable step; <= 0: none
+  double eta_min;          // floor of the apparent viscosity; < 0: pair lubcontact's eta
+  double eta_floor;        // the floor in use
+  double rate_max;         // |rate| above this stops the run; < 0: 0.01 / dt
+  bool affine;             // shift the velocities by each change of the affine profile
+  double strain;           // integral of rate dt since the fix was defined
+  double tilt_run;         // tilt change since the present run began
+  double tilt_begin;       // the tilt at the set-up of the present run
+  double hrate_given;      // the tilt rate given to fix deform at the last step
+  bool check_box;          // whether the box's tilt can be checked this step
+  double sigma;            // the shear stress measured at the last step
+  double target_now;       // the target at the last step
+  std::string press_id;    // internal compute pressure: makes the virial tallied each step
   class Compute *press;
 
   double measure_stress();

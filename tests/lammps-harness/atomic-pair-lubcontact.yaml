@@ -17,7 +17,6 @@ pair_coeff: ! |
 extract: ! |
   eta 2
   h_min 2
-  h_max 2
   k_n 2
   k_t 2
   mu_p 2

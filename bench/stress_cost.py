@@ -1,6 +1,7 @@
 """Cost of fix lubcontact/shear_stress against the pair style it reads.
 
     /usr/bin/python3 bench/stress_cost.py [--N 400 1000] [--phi 0.54] [--repeats 3] [--steps 3000]
+        [--note TEXT]
 
 For each packing (a sheared state as bench/lcbench.py develops it) the same
 steady-shear steps run on one rank in three variants: rate (fix deform erate
@@ -13,7 +14,8 @@ that the host's spells slow both of a pair alike.  From LAMMPS's timing
 breakdown, per step: Pair (the virial tally makes pair lubcontact leave its
 batched loop for the one that tallies), Modify (the fix's own work, its
 Modify time minus that of rate+virial) and the whole step.  Medians and
-ranges over the pieces go to bench/results/stress_cost.csv.  On a shared
+ranges over the pieces go to bench/results/stress_cost.csv, headed by --note
+(say how loaded the machine was: check uptime before and after).  On a shared
 machine the numbers are indicative only.
 """
 
@@ -61,6 +63,8 @@ def main(argv=None):
     parser.add_argument("--phi", type=float, nargs="+", default=[0.54])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--note", default="measured on a shared 2-core machine under other users' "
+                        "load: indicative only", help="the csv's note on the machine's load")
     args = parser.parse_args(argv)
     rows = []
     for N, phi, data in lcbench.developed_states(args.N, args.phi):
@@ -85,8 +89,7 @@ def main(argv=None):
                        lcbench.median_range(ratios("stress", "rate", "loop"))))
         rows.append(row)
         lcbench.print_row(row)
-    lcbench.write_results("stress_cost", rows, argv,
-                          "measured on a shared 2-core machine under other users' load: indicative only")
+    lcbench.write_results("stress_cost", rows, argv, args.note)
 
 
 if __name__ == "__main__":

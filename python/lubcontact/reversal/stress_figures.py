@@ -1,6 +1,7 @@
 """Rate against stress control of the reversal (fix lubcontact/shear_stress).
 
     PYTHONPATH=python /usr/bin/python3 -m lubcontact.reversal.stress_figures RATE_DIR STRESS_DIR OUT
+        [--upto STRAIN]
 
 RATE_DIR and STRESS_DIR hold the realisations r<seed>.dat of in.reversal
 with -var control rate and stress, the same seeds (so the same packings and
@@ -34,14 +35,22 @@ from .. import analysis
 MICRO = ("Zc", "Zhmin", "A_xy")
 
 
-def realisations(folder):
-    """{seed: table} of the r<seed>.dat in folder whose run finished (its log says so)."""
+def realisations(folder, upto=None):
+    """{seed: table} of the r<seed>.dat in folder whose run finished (its log says so),
+    or, with upto, whose points after reversal reach the strain upto (a run cut short)."""
     from .runner import finished
     out = {}
     for path in glob.glob(os.path.join(folder, "r*.dat")):
         m = re.match(r"r(\d+)\.dat$", os.path.basename(path))
-        if m and finished(folder, int(m.group(1))):
+        if not m:
+            continue
+        if finished(folder, int(m.group(1))):
             out[int(m.group(1))] = analysis.read_table(path)
+        elif upto is not None:
+            table = analysis.read_table(path)
+            strain = table["strain"][table["phase"] == 3]
+            if strain.size and strain.max() >= upto * 0.999:
+                out[int(m.group(1))] = table
     return out
 
 
@@ -64,13 +73,16 @@ def on_grid(strain, values, grid):
     return np.interp(np.log(grid), np.log(strain), values)
 
 
-def compare(rate_dir, stress_dir):
-    """Per-strain means and standard errors of both controls (see the module's doc)."""
-    rate_runs, stress_runs = realisations(rate_dir), realisations(stress_dir)
+def compare(rate_dir, stress_dir, upto=None):
+    """Per-strain means and standard errors of both controls (see the module's doc);
+    with upto, runs cut short after that strain count, and strains past it are dropped."""
+    rate_runs, stress_runs = realisations(rate_dir, upto), realisations(stress_dir, upto)
     seeds = sorted(set(rate_runs) & set(stress_runs))
     if len(seeds) < 2:
         raise SystemExit(f"stress_figures: fewer than 2 seeds in both {rate_dir} and {stress_dir}")
     grid = reversed_curve(rate_runs[seeds[0]], "s")[0]
+    if upto is not None:
+        grid = grid[grid <= upto * 1.001]
     curves = {"rate": [], "stress": []}
     micro = {c: {"rate": [], "stress": []} for c in MICRO}
     for seed in seeds:
@@ -204,12 +216,15 @@ def main(argv=None):
     parser.add_argument("rate_dir")
     parser.add_argument("stress_dir")
     parser.add_argument("out")
+    parser.add_argument("--upto", type=float, default=None,
+                        help="compare to this strain after reversal only, and read the runs "
+                             "that reached it although they did not finish")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
-    result = compare(args.rate_dir, args.stress_dir)
+    result = compare(args.rate_dir, args.stress_dir, args.upto)
     write_csv(result, os.path.join(args.out, "stokes_check.csv"))
     draw(result, os.path.join(args.out, "stress_control_rate.png"))
-    print("\n".join(summary(result)))
+    print("\n".join(summary(result) if args.upto is None else summary(result, hi=args.upto)))
     return 0
 
 

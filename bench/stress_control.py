@@ -33,23 +33,9 @@ import numpy as np
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "python"))
 from lubcontact import launcher_path  # noqa: E402
+from stress_decks import SHEARED_PACKING  # noqa: E402
 
-DECK = """
-variable N index 400
-variable out_packing index none
-include {repo}/examples/packing/in.packing
-neighbor 0.1 bin
-neigh_modify every 1 delay 0 check yes
-timestep {dt}
-fix move all nve/sphere
-pair_style lubcontact
-pair_coeff * * {repo}/potentials/ness_sun.lubcontact base
-compute stress all lubcontact/stress
-variable sxy equal c_stress[1][4]
-variable half equal 0.5*{gdot}*ly
-velocity all ramp vx -${{half}} ${{half}} y $(ylo) $(yhi) units box
-fix shear all deform 1 xy erate {gdot} remap v flip yes
-thermo 10000
+DECK = SHEARED_PACKING + """thermo 10000
 variable npre equal round(1.0/({gdot}*{dt}))
 variable nhalf equal round(v_npre/2)
 run ${{nhalf}}
@@ -79,7 +65,7 @@ def run_case(tau, seed, args, workdir):
             "stress_control: done" in open(deck + ".log").read():
         return tau, seed, np.loadtxt(out, comments="#")[:, 1:], None
     with open(deck, "w") as f:
-        f.write(DECK.format(repo=REPO, dt=args.dt, gdot=args.gdot, tau=tau, hold=args.hold,
+        f.write(DECK.format(repo=REPO, dt=args.dt, set="base", gdot=args.gdot, tau=tau, hold=args.hold,
                             nsteps=2 * args.cycles * args.hold, out=out))
     proc = subprocess.run([launcher_path(), "-in", deck, "-var", "seed", str(seed), "-log",
                            deck + ".log", "-screen", "none"], capture_output=True, text=True)

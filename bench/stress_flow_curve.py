@@ -36,24 +36,10 @@ import sys
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "python"))
 from lubcontact import launcher_path  # noqa: E402
+from stress_decks import SHEARED_PACKING  # noqa: E402
 from lubcontact.analysis import standard_error  # noqa: E402
 
-DECK = """
-variable N index 400
-variable out_packing index none
-include {repo}/examples/packing/in.packing
-neighbor 0.1 bin
-neigh_modify every 1 delay 0 check yes
-timestep {dt}
-fix move all nve/sphere
-pair_style lubcontact
-pair_coeff * * {repo}/potentials/ness_sun.lubcontact {set}
-compute stress all lubcontact/stress
-variable sxy equal c_stress[1][4]
-variable half equal 0.5*{gdot}*ly
-velocity all ramp vx -${{half}} ${{half}} y $(ylo) $(yhi) units box
-fix shear all deform 1 xy erate {gdot} remap v flip yes
-thermo 100000
+DECK = SHEARED_PACKING + """thermo 100000
 variable ndev equal round({develop}/({gdot}*{dt}))
 variable navg equal round({average}/({gdot}*{dt}))
 run ${{ndev}}

@@ -4,7 +4,9 @@
 
 docs/performance.md keeps its prose; everything between a line
 `<!-- bench:NAME -->` and the next `<!-- /bench -->` is replaced by the table
-NAME made from the results (cost, scaling, stability, accuracy, pareto, drag), and
+NAME made from the results (cost, scaling, stability, accuracy, pareto, drag, mpi,
+mpi_ensemble, mpi_projection, mpi_recommendation; the mpi ones say "not measured
+yet" while their CSV is a --quick smoke test), and
 the charts are copied to docs/images/. So every number in the page comes from
 a bench/run.
 """
@@ -157,8 +159,92 @@ def pareto():
     return out
 
 
+def measured(name):
+    """Rows and comments of an mpi*.csv, or (None, placeholder lines) when it is missing
+    or a --quick smoke test, which the page must not quote as measured."""
+    rows, comments = read(name)
+    if rows and not any("SMOKE TEST" in c for c in comments):
+        return rows, comments
+    why = "is a `bench/mpi.py --quick` smoke test" if rows else "does not exist"
+    return None, [f"*Not measured yet: bench/results/{name}.csv {why}; run `bench/run mpi` "
+                  "on a quiet machine, then `/usr/bin/python3 bench/report.py`.*"]
+
+
+def mpi():
+    rows, comments = measured("mpi")
+    if rows is None:
+        return comments
+    sections = ("pair", "neigh", "comm", "modify", "output", "other")
+    return table(["N", "ranks", "µs/step (min – max)", "speedup", "parallel efficiency"] +
+                 [f"{s.capitalize()} µs/step" for s in sections],
+                 [[r["N"], r["ranks"] + (" (oversubscribed: 2 cores)"
+                                         if r["oversubscribed"] == "1" else ""),
+                   f"{fmt(r['us_per_step'])} ({fmt(r['us_per_step_min'])} – "
+                   f"{fmt(r['us_per_step_max'])})", fmt(r["speedup"]),
+                   fmt(r["parallel_efficiency"])] +
+                  [fmt(r[f"{s}_us_per_step"]) for s in sections] for r in rows]) + [""] + \
+        provenance(comments)
+
+
+def mpi_ensemble():
+    rows, comments = measured("mpi_ensemble")
+    if rows is None:
+        return comments
+    return table(["N", "engine", "realisation-steps per core-s, timed loop (min – max)",
+                  "per core-s, whole launch (min – max)", "loop throughput / local pool's"],
+                 [[r["N"], {"partition": "`mpirun -np 2 ... -partition 2x1`",
+                            "local": "2 one-rank processes at once"}[r["engine"]],
+                   f"{fmt(r['loop_steps_per_core_s'])} ({fmt(r['loop_min'])} – "
+                   f"{fmt(r['loop_max'])})",
+                   f"{fmt(r['launch_steps_per_core_s'])} ({fmt(r['launch_min'])} – "
+                   f"{fmt(r['launch_max'])})", fmt(r["over_local"])] for r in rows]) + [""] + \
+        provenance(comments)
+
+
+def mpi_projection():
+    rows, comments = measured("mpi_projection")
+    if rows is None:
+        return comments
+    # the rows inside the model's range and the first one outside it, per N
+    shown = [r for i, r in enumerate(rows) if r["in_range"] == "1" or
+             (i and rows[i - 1]["in_range"] == "1" and rows[i - 1]["N"] == r["N"])]
+    return table(["N", "ranks", "atoms per rank", "PROJECTED compute µs/step",
+                  "PROJECTED comm µs/step", "PROJECTED µs/step", "PROJECTED efficiency",
+                  "measured µs/step", "sub-domain side / ghost cut-off", "recommended"],
+                 [[r["N"], r["ranks"], fmt(r["atoms_per_rank"]), fmt(r["compute_us"]),
+                   fmt(r["comm_us"]), fmt(r["us_per_step"]), fmt(r["efficiency"]),
+                   fmt(r["measured_us_per_step"]),
+                   fmt(r["side_over_cutoff"]) + ("" if r["in_range"] == "1" else
+                                                 " (below 3: outside the model)"),
+                   "**yes**" if r["recommended"] == "1" else ""] for r in shown]) + [""] + \
+        provenance(comments)
+
+
+def mpi_recommendation():
+    rows, comments = measured("mpi_projection")
+    if rows is None:
+        return comments
+    threshold = re.search(r"efficiency >= (\S+)", " ".join(comments))
+    out = []
+    for r in (r for r in rows if r["recommended"] == "1"):
+        nxt = next((s for s in rows if s["N"] == r["N"] and
+                    int(s["ranks"]) == 2 * int(r["ranks"])), None)
+        why = "" if nxt is None else (
+            f"; at {nxt['ranks']} ranks the projected efficiency is {fmt(nxt['efficiency'])}"
+            + ("" if nxt["in_range"] == "1" else " and the sub-domains are thinner than 3 "
+               "ghost cut-offs"))
+        out.append(f"- N {r['N']}: **{r['ranks']} rank{'s' if r['ranks'] != '1' else ''} per "
+                   f"realisation** (projected efficiency {fmt(r['efficiency'])}, "
+                   f"{fmt(r['atoms_per_rank'])} atoms per rank, the most ranks with at least "
+                   f"{threshold.group(1) if threshold else '?'}{why}); c = "
+                   f"{fmt(r['c_us_per_particle_step'])} µs per particle-step, k = "
+                   f"{fmt(r['k_us_per_surface_particle'])} µs per (N/P)^(2/3).")
+    return out
+
+
 TABLES = dict(cost=cost, scaling=scaling, stability=stability, accuracy=accuracy, pareto=pareto,
-              drag=drag)
+              drag=drag, mpi=mpi, mpi_ensemble=mpi_ensemble, mpi_projection=mpi_projection,
+              mpi_recommendation=mpi_recommendation)
 
 
 def main():

@@ -135,3 +135,76 @@ def test_accuracy_metrics_are_the_drivers_measurement():
     assert m["plateau_l"] == pytest.approx(0.25)           # 2.5 x a tenth over 3e-4..1e-2
     assert m["min_s"] == pytest.approx(0.3, abs=0.01)
     assert m["min_s_strain"] == pytest.approx(0.2, rel=0.2)
+
+
+MPI_LOG = """  triclinic box = (0.0000000 0.0000000 0.0000000) to (17.900000 17.900000 17.900000) with tilt (0 0 0)
+  ghost atom cutoff = 1.35
+Loop time of 0.1 on 2 procs for 10 steps with 5000 atoms
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 0.5        | 0.6        | 0.7        |   0.0 | 60.00
+Comm    | 0.1        | 0.2        | 0.3        |   0.0 | 20.00
+Loop time of 2.0 on 2 procs for 200 steps with 5000 atoms
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 1.1        | 1.2        | 1.3        |   0.0 | 60.00
+Neigh   | 0.01       | 0.02       | 0.03       |   0.0 |  1.00
+Comm    | 0.3        | 0.4        | 0.5        |   0.0 | 20.00
+Output  | 0.001      | 0.002      | 0.003      |   0.0 |  0.10
+Modify  | 0.2        | 0.3        | 0.4        |   0.0 | 15.00
+Other   |            | 0.078      |            |       |  3.90
+
+Nlocal:        2500.00 ave        2600 max        2400 min
+"""
+
+
+def test_mpi_breakdown_is_the_last_runs_avg_column():
+    import mpi
+    got = mpi.breakdown(MPI_LOG)
+    assert (got["loop"], got["ranks"], got["steps"]) == (2.0, 2, 200)
+    assert {k: got[k] for k in mpi.SECTIONS} == dict(Pair=1.2, Neigh=0.02, Comm=0.4,
+                                                      Output=0.002, Modify=0.3, Other=0.078)
+    assert (got["ghost_cutoff"], got["box_length"]) == (1.35, 17.9)
+    with pytest.raises(lcbench.RunFailed):
+        mpi.breakdown("Loop time of 1 on 1 procs for 1 steps with 1 atoms\n")
+
+
+def test_mpi_projection_from_a_known_split():
+    import mpi
+    N = 8000
+    # one rank: 100 us compute + 4 us own ghost copies; two ranks: Comm 2 (N/2)^(2/3) us
+    rows = [dict(N=N, ranks=1, us_per_step=104.0, comm_us_per_step=4.0, box_length=40.0,
+                 ghost_cutoff=1.0, parallel_efficiency=1.0),
+            dict(N=N, ranks=2, us_per_step=600.0, comm_us_per_step=2.0 * 4000 ** (2 / 3),
+                 box_length=40.0, ghost_cutoff=1.0, parallel_efficiency=104.0 / 1200.0)]
+    proj = {r["ranks"]: r for r in mpi.projection(rows, 0.05, counts=(1, 2, 8, 64, 4096))}
+    assert proj[1]["us_per_step"] == pytest.approx(104.0) and proj[1]["efficiency"] == 1.0
+    assert proj[8]["compute_us"] == pytest.approx(100.0 / 8)
+    assert proj[8]["comm_us"] == pytest.approx(2.0 * 1000.0 ** (2 / 3))     # 200
+    assert proj[8]["efficiency"] == pytest.approx(104.0 / (8 * 212.5))
+    assert proj[8]["subdomain_side"] == pytest.approx(20.0)
+    assert proj[4096]["in_range"] == 0      # side 2.5 < 3 ghost cut-offs
+    assert proj[64]["efficiency"] == pytest.approx(104.0 / (64 * (100.0 / 64 + 2.0 * 125 ** (2 / 3))))
+    # efficiencies 1, 0.094, 0.061, 0.032: the most ranks at >= 0.05 are 8
+    assert [P for P, r in proj.items() if r["recommended"]] == [8]
+    none = mpi.projection(rows, 2.0, counts=(1, 2, 8))
+    assert [r["ranks"] for r in none if r["recommended"]] == [1]
+
+
+def test_report_does_not_quote_a_smoke_test(tmp_path, monkeypatch):
+    import report
+    monkeypatch.setattr(report, "RESULTS", str(tmp_path))
+    assert "Not measured yet" in report.mpi()[0] and "does not exist" in report.mpi()[0]
+    lines = ["N,ranks,oversubscribed,us_per_step,us_per_step_min,us_per_step_max,speedup,"
+             "parallel_efficiency," + ",".join(f"{s}_us_per_step" for s in
+                                              ("pair", "neigh", "comm", "modify", "output",
+                                               "other")),
+             "5000,4,1,300,290,310,1.2,0.3,200,5,60,30,1,4"]
+    (tmp_path / "mpi.csv").write_text("# bench/mpi.py --quick\n# SMOKE TEST (--quick), not a "
+                                      "measurement; x\n" + "\n".join(lines) + "\n")
+    assert "smoke test" in report.mpi()[0]
+    (tmp_path / "mpi.csv").write_text("# bench/mpi.py\n" + "\n".join(lines) + "\n")
+    table = "\n".join(report.mpi())
+    assert "| 5000 | 4 (oversubscribed: 2 cores) | 300 (290 – 310) |" in table

@@ -25,10 +25,11 @@ processes started at once (the local pool). Medians over the repeats:
   mpi_ensemble.csv   realisation-steps per core-second of the two engines, from
                      the loop times and from the launch's wall time
   mpi_projection.csv the PROJECTION (not a measurement): compute ~ N/P with the
-                     one-rank constant, comm ~ (N/P)^(2/3) with the two-rank
+                     one-rank constant, comm ~ the area a sub-domain swaps
+                     ghosts across (~ (N/P)^(2/3) for cubes) with the two-rank
                      constant, and the recommended ranks per realisation: the
                      most with a projected efficiency >= --efficiency whose
-                     cube sub-domains are at least 3 ghost cut-offs wide
+                     sub-domains are at least 3 ghost cut-offs wide
 --quick is a smoke test (N 200 and 400, few steps, one repeat); bench/report.py
 does not quote its results as measured.
 """
@@ -136,6 +137,8 @@ def breakdown(log):
         if len(cells) < 3 or not cells[0]:
             break
         out[cells[0]] = float(cells[2])
+    m = re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", log)
+    out["grid"] = "x".join(m[-1]) if m else "?"
     m = re.findall(r"ghost atom cutoff = (\S+)", log)
     out["ghost_cutoff"] = float(m[-1]) if m else float("nan")
     m = re.findall(r"box = \(\S+ \S+ \S+\) to \((\S+) ", log)
@@ -168,7 +171,8 @@ def pieces(args, data):
 
 
 def median_row(samples):
-    return {k: lcbench.median([s[k] for s in samples]) for k in samples[0]}
+    return {k: (lcbench.median([s[k] for s in samples]) if k != "grid" else v)
+            for k, v in samples[0].items()}
 
 
 def rank_rows(args, results):
@@ -188,6 +192,7 @@ def rank_rows(args, results):
                 row[f"{section.lower()}_us_per_step"] = 1e6 * med.get(section, float("nan")) / steps
             row["speedup"] = one["loop"] * args.ranks[0] / med["loop"]
             row["parallel_efficiency"] = row["speedup"] / ranks
+            row["grid"] = med["grid"]
             row["ghost_cutoff"] = med["ghost_cutoff"]
             row["box_length"] = med["box_length"]
             rows.append(row)
@@ -218,38 +223,62 @@ def ensemble_rows(args, results):
     return rows
 
 
+def grid(P):
+    """The processor grid LAMMPS picks by default for P ranks in a cubic box: the
+    factorisation px py pz = P whose sub-domains have the least surface."""
+    best = None
+    for px in (d for d in range(1, P + 1) if P % d == 0):
+        for py in (d for d in range(1, P // px + 1) if (P // px) % d == 0):
+            pz = P // (px * py)
+            area = 1 / (px * py) + 1 / (py * pz) + 1 / (px * pz)
+            if best is None or area < best[0] - 1e-12:
+                best = (area, (px, py, pz))
+    return best[1]
+
+
+def exchange_area(g, L):
+    """Area across which one rank's sub-domain swaps ghosts with other ranks (both
+    faces along each dimension of more than one rank) in a cubic box of side L:
+    6 (L^3/P)^(2/3), i.e. ~ (N/P)^(2/3), once the sub-domains are cubes."""
+    P = g[0] * g[1] * g[2]
+    return sum(2 * L * L * p / P for p in g if p > 1)
+
+
 def projection(rows, efficiency, counts=tuple(2 ** k for k in range(11))):
     """PROJECTED strong scaling per N from the measured 1- and 2-rank rows:
-    t(P) = c N/P + k (N/P)^(2/3), c = (t1 - comm1) / N (one rank's compute per
-    particle-step), k = comm2 / (N/2)^(2/3) (two ranks' Comm per surface
-    particle), for P >= 2 (P = 1 is the measured row); efficiency t1 / (P t(P));
-    cube sub-domains of side L / P^(1/3)."""
+    t(P) = c N/P + kappa A(P), c = (t1 - comm1) / N (one rank's compute per
+    particle-step), A(P) the area a sub-domain swaps ghosts across (exchange_area,
+    for grid(P)), kappa = comm2 / A of the two-rank run's grid (its Comm per unit
+    area; it includes that run's own copies along the undivided dimensions, so
+    it errs high); for P >= 2 (P = 1 is the measured row); efficiency t1 / (P t(P));
+    a sub-domain's thinnest side L / max(grid)."""
     out = []
     for N in sorted({r["N"] for r in rows}):
         by_ranks = {r["ranks"]: r for r in rows if r["N"] == N}
         if 1 not in by_ranks or 2 not in by_ranks:
             continue
         one, two = by_ranks[1], by_ranks[2]
-        t1 = one["us_per_step"]
+        t1, L, cutoff = one["us_per_step"], one["box_length"], one["ghost_cutoff"]
         c = (t1 - one["comm_us_per_step"]) / N
-        k = two["comm_us_per_step"] / (N / 2) ** (2 / 3)
+        kappa = two["comm_us_per_step"] / exchange_area(
+            tuple(int(p) for p in two["grid"].split("x")), L)
         sel = []
         for P in counts:
+            g = grid(P)
             # one rank's Comm is its own ghost copies, not MPI: measured, not modelled
             compute, comm = (c * N, one["comm_us_per_step"]) if P == 1 else \
-                (c * N / P, k * (N / P) ** (2 / 3))
-            side = one["box_length"] / P ** (1 / 3)
+                (c * N / P, kappa * exchange_area(g, L))
+            side = L / max(g)
             measured = by_ranks.get(P, {})
-            sel.append(dict(N=N, ranks=P, atoms_per_rank=N / P, compute_us=compute,
-                            comm_us=comm, us_per_step=compute + comm,
+            sel.append(dict(N=N, ranks=P, grid="x".join(map(str, g)), atoms_per_rank=N / P,
+                            compute_us=compute, comm_us=comm, us_per_step=compute + comm,
                             efficiency=t1 / (P * (compute + comm)),
                             measured_us_per_step=measured.get("us_per_step", float("nan")),
                             measured_efficiency=measured.get("parallel_efficiency",
                                                              float("nan")),
-                            subdomain_side=side, side_over_cutoff=side / one["ghost_cutoff"],
-                            in_range=int(side >= 3 * one["ghost_cutoff"]),
-                            c_us_per_particle_step=c, k_us_per_surface_particle=k,
-                            recommended=0))
+                            subdomain_side=side, side_over_cutoff=side / cutoff,
+                            in_range=int(side >= 3 * cutoff), exchange_area=exchange_area(g, L),
+                            c_us_per_particle_step=c, kappa_us_per_area=kappa, recommended=0))
         good = [r for r in sel if r["in_range"] and r["efficiency"] >= efficiency]
         best = max(good, key=lambda r: r["ranks"]) if good else sel[0]
         best["recommended"] = 1
@@ -260,9 +289,10 @@ def projection(rows, efficiency, counts=tuple(2 ** k for k in range(11))):
 def write_projection(rows, args, argv, what, source="this run"):
     lcbench.write_results("mpi_projection", projection(rows, args.efficiency), argv,
                           f"{what}PROJECTION from mpi.csv ({source}), not measured: "
-                          f"compute ~ N/P, comm ~ "
-                          f"(N/P)^(2/3); recommended: most ranks with efficiency >= "
-                          f"{args.efficiency} and sub-domain side >= 3 ghost cut-offs")
+                          f"compute ~ N/P, comm ~ the area a sub-domain swaps ghosts "
+                          f"across (~ (N/P)^(2/3) for cubes); recommended: most ranks with "
+                          f"efficiency >= {args.efficiency} and sub-domain side >= 3 ghost "
+                          f"cut-offs")
 
 
 def project_from_csv(args, argv):
@@ -272,7 +302,7 @@ def project_from_csv(args, argv):
     with open(path) as f:
         lines = f.read().splitlines()
     comments = [l for l in lines if l.startswith("#")]
-    rows = [{k: float(v) for k, v in r.items()}
+    rows = [{k: (float(v) if k != "grid" else v) for k, v in r.items()}
             for r in csv.DictReader(l for l in lines if not l.startswith("#"))]
     for r in rows:
         r["N"], r["ranks"] = int(r["N"]), int(r["ranks"])

@@ -208,10 +208,10 @@ def mpi_projection():
     # the rows inside the model's range and the first one outside it, per N
     shown = [r for i, r in enumerate(rows) if r["in_range"] == "1" or
              (i and rows[i - 1]["in_range"] == "1" and rows[i - 1]["N"] == r["N"])]
-    return table(["N", "ranks", "atoms per rank", "PROJECTED compute µs/step",
+    return table(["N", "ranks", "grid", "atoms per rank", "PROJECTED compute µs/step",
                   "PROJECTED comm µs/step", "PROJECTED µs/step", "PROJECTED efficiency",
                   "measured µs/step", "sub-domain side / ghost cut-off", "recommended"],
-                 [[r["N"], r["ranks"], fmt(r["atoms_per_rank"]), fmt(r["compute_us"]),
+                 [[r["N"], r["ranks"], r["grid"], fmt(r["atoms_per_rank"]), fmt(r["compute_us"]),
                    fmt(r["comm_us"]), fmt(r["us_per_step"]), fmt(r["efficiency"]),
                    fmt(r["measured_us_per_step"]),
                    fmt(r["side_over_cutoff"]) + ("" if r["in_range"] == "1" else
@@ -237,8 +237,8 @@ def mpi_recommendation():
                    f"realisation** (projected efficiency {fmt(r['efficiency'])}, "
                    f"{fmt(r['atoms_per_rank'])} atoms per rank, the most ranks with at least "
                    f"{threshold.group(1) if threshold else '?'}{why}); c = "
-                   f"{fmt(r['c_us_per_particle_step'])} µs per particle-step, k = "
-                   f"{fmt(r['k_us_per_surface_particle'])} µs per (N/P)^(2/3).")
+                   f"{fmt(r['c_us_per_particle_step'])} µs per particle-step, kappa = "
+                   f"{fmt(r['kappa_us_per_area'])} µs per unit area swapped across.")
     return out
 
 

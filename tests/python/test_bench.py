@@ -138,6 +138,7 @@ def test_accuracy_metrics_are_the_drivers_measurement():
 
 
 MPI_LOG = """  triclinic box = (0.0000000 0.0000000 0.0000000) to (17.900000 17.900000 17.900000) with tilt (0 0 0)
+  1 by 1 by 2 MPI processor grid
   ghost atom cutoff = 1.35
 Loop time of 0.1 on 2 procs for 10 steps with 5000 atoms
 MPI task timing breakdown:
@@ -166,28 +167,39 @@ def test_mpi_breakdown_is_the_last_runs_avg_column():
     assert (got["loop"], got["ranks"], got["steps"]) == (2.0, 2, 200)
     assert {k: got[k] for k in mpi.SECTIONS} == dict(Pair=1.2, Neigh=0.02, Comm=0.4,
                                                       Output=0.002, Modify=0.3, Other=0.078)
-    assert (got["ghost_cutoff"], got["box_length"]) == (1.35, 17.9)
+    assert (got["ghost_cutoff"], got["box_length"], got["grid"]) == (1.35, 17.9, "1x1x2")
     with pytest.raises(lcbench.RunFailed):
         mpi.breakdown("Loop time of 1 on 1 procs for 1 steps with 1 atoms\n")
 
 
+def test_mpi_grid_and_exchange_area():
+    import mpi
+    assert mpi.grid(8) == (2, 2, 2) and sorted(mpi.grid(2)) == [1, 1, 2]
+    assert sorted(mpi.grid(4)) == [1, 2, 2] and sorted(mpi.grid(12)) == [2, 2, 3]
+    assert mpi.exchange_area((1, 1, 1), 10.0) == 0
+    assert mpi.exchange_area((1, 2, 1), 10.0) == pytest.approx(200.0)    # two faces of 10 x 10
+    assert mpi.exchange_area((4, 4, 4), 8.0) == pytest.approx(6 * 2.0 ** 2)  # cubes of side 2
+
+
 def test_mpi_projection_from_a_known_split():
     import mpi
-    N = 8000
-    # one rank: 100 us compute + 4 us own ghost copies; two ranks: Comm 2 (N/2)^(2/3) us
-    rows = [dict(N=N, ranks=1, us_per_step=104.0, comm_us_per_step=4.0, box_length=40.0,
-                 ghost_cutoff=1.0, parallel_efficiency=1.0),
-            dict(N=N, ranks=2, us_per_step=600.0, comm_us_per_step=2.0 * 4000 ** (2 / 3),
-                 box_length=40.0, ghost_cutoff=1.0, parallel_efficiency=104.0 / 1200.0)]
+    N, L = 8000, 40.0
+    # one rank: 100 us compute + 4 us own ghost copies; two ranks (a slab, two faces of
+    # L^2 = 3200 swapped across): Comm 320 us, so 0.1 us per unit area
+    rows = [dict(N=N, ranks=1, us_per_step=104.0, comm_us_per_step=4.0, box_length=L,
+                 ghost_cutoff=1.0, parallel_efficiency=1.0, grid="1x1x1"),
+            dict(N=N, ranks=2, us_per_step=400.0, comm_us_per_step=320.0, box_length=L,
+                 ghost_cutoff=1.0, parallel_efficiency=0.13, grid="1x1x2")]
     proj = {r["ranks"]: r for r in mpi.projection(rows, 0.05, counts=(1, 2, 8, 64, 4096))}
     assert proj[1]["us_per_step"] == pytest.approx(104.0) and proj[1]["efficiency"] == 1.0
+    assert proj[2]["us_per_step"] == pytest.approx(50.0 + 320.0)
     assert proj[8]["compute_us"] == pytest.approx(100.0 / 8)
-    assert proj[8]["comm_us"] == pytest.approx(2.0 * 1000.0 ** (2 / 3))     # 200
-    assert proj[8]["efficiency"] == pytest.approx(104.0 / (8 * 212.5))
-    assert proj[8]["subdomain_side"] == pytest.approx(20.0)
-    assert proj[4096]["in_range"] == 0      # side 2.5 < 3 ghost cut-offs
-    assert proj[64]["efficiency"] == pytest.approx(104.0 / (64 * (100.0 / 64 + 2.0 * 125 ** (2 / 3))))
-    # efficiencies 1, 0.094, 0.061, 0.032: the most ranks at >= 0.05 are 8
+    assert proj[8]["comm_us"] == pytest.approx(0.1 * 6 * 20.0 ** 2)       # cubes of side 20
+    assert proj[8]["efficiency"] == pytest.approx(104.0 / (8 * 252.5))
+    assert proj[64]["comm_us"] == pytest.approx(0.1 * 6 * 10.0 ** 2)
+    assert proj[64]["comm_us"] / proj[8]["comm_us"] == pytest.approx((1 / 8) ** (2 / 3))
+    assert proj[8]["subdomain_side"] == pytest.approx(20.0) and proj[4096]["in_range"] == 0
+    # efficiencies 1, 0.14, 0.051, 0.026: the most ranks at >= 0.05 are 8
     assert [P for P, r in proj.items() if r["recommended"]] == [8]
     none = mpi.projection(rows, 2.0, counts=(1, 2, 8))
     assert [r["ranks"] for r in none if r["recommended"]] == [1]

@@ -190,14 +190,16 @@ def mpi_ensemble():
     rows, comments = measured("mpi_ensemble")
     if rows is None:
         return comments
-    return table(["N", "engine", "realisation-steps per core-s, timed loop (min – max)",
-                  "per core-s, whole launch (min – max)", "loop throughput / local pool's"],
-                 [[r["N"], {"partition": "`mpirun -np 2 ... -partition 2x1`",
-                            "local": "2 one-rank processes at once"}[r["engine"]],
-                   f"{fmt(r['loop_steps_per_core_s'])} ({fmt(r['loop_min'])} – "
-                   f"{fmt(r['loop_max'])})",
-                   f"{fmt(r['launch_steps_per_core_s'])} ({fmt(r['launch_min'])} – "
-                   f"{fmt(r['launch_max'])})", fmt(r["over_local"])] for r in rows]) + [""] + \
+
+    def cell(r, key):
+        return f"{fmt(r[key + '_steps_per_core_s'])} ({fmt(r[key + '_min'])} – " \
+               f"{fmt(r[key + '_max'])})"
+    pairs = [(p, next(l for l in rows if l["N"] == p["N"] and l["engine"] == "local"))
+             for p in rows if p["engine"] == "partition"]
+    return table(["N", "-partition 2x1, timed loop", "local pool, timed loop",
+                  "partition / local", "-partition 2x1, whole launch", "local pool, whole launch"],
+                 [[p["N"], cell(p, "loop"), cell(l, "loop"), fmt(p["over_local"]),
+                   cell(p, "launch"), cell(l, "launch")] for p, l in pairs]) + [""] + \
         provenance(comments)
 
 
@@ -205,19 +207,18 @@ def mpi_projection():
     rows, comments = measured("mpi_projection")
     if rows is None:
         return comments
-    # the rows inside the model's range and the first one outside it, per N
-    shown = [r for i, r in enumerate(rows) if r["in_range"] == "1" or
-             (i and rows[i - 1]["in_range"] == "1" and rows[i - 1]["N"] == r["N"])]
-    return table(["N", "ranks", "grid", "atoms per rank", "PROJECTED compute µs/step",
-                  "PROJECTED comm µs/step", "PROJECTED µs/step", "PROJECTED efficiency",
-                  "measured µs/step", "sub-domain side / ghost cut-off", "recommended"],
-                 [[r["N"], r["ranks"], r["grid"], fmt(r["atoms_per_rank"]), fmt(r["compute_us"]),
-                   fmt(r["comm_us"]), fmt(r["us_per_step"]), fmt(r["efficiency"]),
-                   fmt(r["measured_us_per_step"]),
-                   fmt(r["side_over_cutoff"]) + ("" if r["in_range"] == "1" else
-                                                 " (below 3: outside the model)"),
-                   "**yes**" if r["recommended"] == "1" else ""] for r in shown]) + [""] + \
-        provenance(comments)
+    counts = sorted({int(r["ranks"]) for r in rows if int(r["ranks"]) > 2})
+    out = []
+    for N in dict.fromkeys(r["N"] for r in rows):
+        sel = {int(r["ranks"]): r for r in rows if r["N"] == N}
+        best = next(r for r in sel.values() if r["recommended"] == "1")
+        out.append([N, fmt(sel[1]["c_us_per_particle_step"]), fmt(sel[1]["kappa_us_per_area"])] +
+                   [fmt(sel[P]["efficiency"], 2) if sel[P]["in_range"] == "1" else "–"
+                    for P in counts] + [f"**{best['ranks']}**"])
+    return table(["N", "c, µs per particle-step", "kappa, µs per unit area"] +
+                 [f"E({P})" for P in counts] + ["recommended ranks"], out) + \
+        ["", "<sub>E(P): PROJECTED efficiency on P ranks; – where a sub-domain is thinner "
+         "than 3 ghost cut-offs (outside the model)</sub>"] + provenance(comments)
 
 
 def mpi_recommendation():
@@ -230,15 +231,12 @@ def mpi_recommendation():
         nxt = next((s for s in rows if s["N"] == r["N"] and
                     int(s["ranks"]) == 2 * int(r["ranks"])), None)
         why = "" if nxt is None else (
-            f"; at {nxt['ranks']} ranks the projected efficiency is {fmt(nxt['efficiency'])}"
-            + ("" if nxt["in_range"] == "1" else " and the sub-domains are thinner than 3 "
-               "ghost cut-offs"))
+            f"; on {nxt['ranks']} ranks {fmt(nxt['efficiency'], 2)}"
+            + ("" if nxt["in_range"] == "1" else ", the sub-domains thinner than 3 ghost cut-offs"))
         out.append(f"- N {r['N']}: **{r['ranks']} rank{'s' if r['ranks'] != '1' else ''} per "
-                   f"realisation** (projected efficiency {fmt(r['efficiency'])}, "
-                   f"{fmt(r['atoms_per_rank'])} atoms per rank, the most ranks with at least "
-                   f"{threshold.group(1) if threshold else '?'}{why}); c = "
-                   f"{fmt(r['c_us_per_particle_step'])} µs per particle-step, kappa = "
-                   f"{fmt(r['kappa_us_per_area'])} µs per unit area swapped across.")
+                   f"realisation**, {fmt(r['atoms_per_rank'])} atoms per rank: the most with a "
+                   f"projected efficiency of at least {threshold.group(1) if threshold else '?'}"
+                   f" ({fmt(r['efficiency'], 2)}{why}).")
     return out
 
 

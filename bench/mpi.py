@@ -306,7 +306,8 @@ def project_from_csv(args, argv):
             for r in csv.DictReader(l for l in lines if not l.startswith("#"))]
     for r in rows:
         r["N"], r["ranks"] = int(r["N"]), int(r["ranks"])
-    what = "SMOKE TEST (--quick), not a measurement; " if any("SMOKE" in c for c in comments) else ""
+    smoke = any("SMOKE" in c for c in comments)
+    what = "SMOKE TEST (--quick), not a measurement; " if smoke else ""
     write_projection(rows, args, argv, what, comments[0][2:] if comments else "?")
 
 

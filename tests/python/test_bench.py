@@ -137,7 +137,7 @@ def test_accuracy_metrics_are_the_drivers_measurement():
     assert m["min_s_strain"] == pytest.approx(0.2, rel=0.2)
 
 
-MPI_LOG = """  triclinic box = (0.0000000 0.0000000 0.0000000) to (17.900000 17.900000 17.900000) with tilt (0 0 0)
+MPI_LOG = """  triclinic box = (0.0000000 0.0000000 0.0000000) to (17.9 17.9 17.9) with tilt (0 0 0)
   1 by 1 by 2 MPI processor grid
   ghost atom cutoff = 1.35
 Loop time of 0.1 on 2 procs for 10 steps with 5000 atoms

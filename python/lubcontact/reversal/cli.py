@@ -50,22 +50,23 @@ import os
 import sys
 import time
 
-from . import figures, report, runner
+from . import engines, figures, report, runner
 from .cost import cost_text, measure_cost
 from .protocol import SCALES, SWEEP_ALIASES, SWEEPS, stokes_number, sweep_cases
 
 
-def run_ensembles(cases, settings, jobs, outdir, reuse, resume, share_from=None):
+def run_ensembles(cases, settings, jobs, outdir, reuse, resume, share_from=None, engine=None):
     """Run (or with reuse read) and average every case; returns (means, {key: the
     realisations' tables}, wall seconds of the runs or None when nothing ran here).
 
     share_from: (DIR, since): copy the realisations that finished elsewhere in DIR
     with the same deck words since then (with resume: whenever) instead of running
-    them (runner.run_cases)."""
+    them (runner.run_cases); engine: how they run (engines.Engine, default local)."""
     t0 = time.time()
     if share_from and resume:
         share_from = (share_from[0], 0.0)
-    tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume, share_from)
+    tables = runner.run_cases(cases, settings["realisations"], jobs, reuse, resume, share_from,
+                              engine)
     walls = None if reuse else time.time() - t0
     return runner.average_cases(cases, tables, outdir), tables, walls
 
@@ -88,7 +89,7 @@ def figure1_cases(settings, out, extra):
 
 
 def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, cost_path=None,
-                since=None):
+                since=None, engine=None):
     """Fig. 1 and the appendix: the base case at every rate of the scale; returns report path.
 
     cost_path: the --cost estimate the report quotes (default: cost_file(out)); since:
@@ -98,7 +99,7 @@ def run_figure1(settings, scale, out, jobs, extra, reuse=False, resume=False, co
     fastest = rates[-1]
     cases = figure1_cases(settings, out, extra)
     means, tables, walls = run_ensembles(cases, settings, jobs, out, reuse, resume,
-                                         (out, time.time() if since is None else since))
+                                         (out, time.time() if since is None else since), engine)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=settings, runs=tables[c["key"]],
                               label=f"St {stokes_number(c['rate']):g}") for c in cases}
@@ -147,7 +148,8 @@ def sweep_run_cases(figure, settings, scale, out, extra):
             for key, set_name, label, changes in sweep_cases(figure, scale)]
 
 
-def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False, since=None):
+def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=False, since=None,
+              engine=None):
     """One panel of Fig. 2, or Fig. 3, at the scale's fastest rate; returns report path.
 
     since: as for run_figure1 (a case of another figure, or Fig. 1's base, that ran
@@ -156,7 +158,7 @@ def run_sweep(figure, settings, scale, out, jobs, extra, reuse=False, resume=Fal
     cases = sweep_run_cases(figure, settings, scale, out, extra)
     os.makedirs(fdir, exist_ok=True)
     means, tables, walls = run_ensembles(cases, settings, jobs, fdir, reuse, resume,
-                                         (out, time.time() if since is None else since))
+                                         (out, time.time() if since is None else since), engine)
     seeds = range(1, settings["realisations"] + 1)
     sources = {c["key"]: dict(table=means[c["key"]], settings=c["settings"], label=c["label"],
                               runs=tables[c["key"]], pdf=figures.case_pdfs(c["dir"], seeds))
@@ -235,8 +237,9 @@ def main(argv=None):
                              "--override stress_target VALUE)")
     parser.add_argument("--realisations", type=int, default=None,
                         help="realisations per rate or case (default: the scale's)")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                        help="realisations run at once, one core each")
+    parser.add_argument("--jobs", type=int, default=None,
+                        help="realisations run at once (local) or per launch (partition); "
+                             "default: the cores over --ranks-per-realisation")
     parser.add_argument("--out", default=os.path.join("results", "reversal"), metavar="DIR",
                         help="output folder (default: results/reversal here)")
     parser.add_argument("--override", nargs=2, action="append", default=[],
@@ -258,10 +261,12 @@ def main(argv=None):
     parser.add_argument("--cost-file", default=None, metavar="FILE",
                         help="the paper-scale cost estimate that --cost writes and Fig. 1 "
                              "reports quote (default: cost_paper.json in DIR's parent folder)")
+    engines.add_arguments(parser)
     args = parser.parse_args(argv)
     started = time.time()
     if args.subcommand:
         parser.error(f"the subcommand comes first: {prog} {args.subcommand} ...")
+    engine = engines.from_args(args, parser)
     args.out = os.path.abspath(args.out)    # the runs start in the deck's folder
     settings = dict(SCALES[args.scale])
     if args.realisations:
@@ -292,12 +297,20 @@ def main(argv=None):
         print(f"reversal: scale {args.scale}, figure {fig}, {settings['realisations']} realisations "
               f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
               f"{args.out}", flush=True)
+        if engine.runs_nothing and not args.no_run:     # a job script, or the commands
+            cases = (figure1_cases(settings, args.out, extra) if fig == "1" else
+                     sweep_run_cases(fig, settings, args.scale, args.out, extra))
+            runner.run_cases(cases, settings["realisations"], args.jobs, resume=args.resume,
+                             engine=engine)
+            print("reversal: when they have finished, the same command with --no-run "
+                  "averages, draws and reports them", flush=True)
+            continue
         if fig == "1":
             path = run_figure1(settings, args.scale, args.out, args.jobs, extra, args.no_run,
-                               args.resume, args.cost_file, since=started)
+                               args.resume, args.cost_file, since=started, engine=engine)
         else:
             path = run_sweep(fig, settings, args.scale, args.out, args.jobs, extra, args.no_run,
-                             args.resume, since=started)
+                             args.resume, since=started, engine=engine)
         print(f"reversal: report {path}")
         print(open(path).read())
     return 0

@@ -16,7 +16,6 @@ the decks' relative paths hold (in the repository they are links to
 examples/ and potentials/; an installed package holds copies).
 """
 
-import concurrent.futures
 import csv
 import glob
 import json
@@ -46,11 +45,15 @@ def deck_dir():
     return DECK_DIR
 
 
+def deck_command(deck, log, words):
+    """lmp_lubcontact running a deck of the reversal folder (in.reversal, in.cost), logging
+    to log; words: more command-line words, e.g. -var NAME VALUE."""
+    return [launcher(), "-in", deck, "-log", log, "-screen", "none", "-nocite"] + list(words)
+
+
 def run_deck(deck, log, words):
-    """Run a deck of the reversal folder (in.reversal, in.cost) there, logging to
-    log; words: more command-line words, e.g. -var NAME VALUE."""
-    args = [launcher(), "-in", deck, "-log", log, "-screen", "none", "-nocite"] + list(words)
-    subprocess.run(args, cwd=deck_dir(), check=True)
+    """Run deck_command(deck, log, words) in the reversal folder."""
+    subprocess.run(deck_command(deck, log, words), cwd=deck_dir(), check=True)
 
 
 def deck_words(settings, rate, seed, extra=()):
@@ -64,8 +67,10 @@ def deck_words(settings, rate, seed, extra=()):
     return args + list(extra)
 
 
-# deck variables that say where the output goes or add pictures, not what is simulated
-OUTPUT_VARS = ("out", "pdf_prefix", "images", "image_prefix")
+# deck variables that say where the output goes, add pictures or keep checkpoints,
+# not what is simulated
+OUTPUT_VARS = ("out", "pdf_prefix", "images", "image_prefix", "checkpoint", "checkpoint_every",
+               "resume")
 
 
 def identity(words):
@@ -83,19 +88,31 @@ def identity(words):
                 others=others)
 
 
-def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+def output_words(outdir, seed, image_prefix=None):
+    """The -var words of where realisation seed writes in outdir (and its pictures)."""
+    words = ["-var", "out", os.path.join(outdir, f"r{seed}.dat"),
+             "-var", "pdf_prefix", os.path.join(outdir, f"pdf_r{seed}")]
+    if image_prefix:
+        words += ["-var", "images", "yes", "-var", "image_prefix", image_prefix]
+    return words
+
+
+def realisation_words(settings, rate, seed, outdir, extra=(), image_prefix=None):
+    """Every -var word of one realisation, the same for every engine (engines.py)."""
+    return output_words(outdir, seed, image_prefix) + deck_words(settings, rate, seed, extra)
+
+
+def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None, launch=()):
     """One realisation; returns (seed, output file, wall seconds).
 
-    image_prefix: also render the dump-image snapshots <prefix>_{steady,rest,reversed}.png."""
+    image_prefix: also render the dump-image snapshots <prefix>_{steady,rest,reversed}.png;
+    launch: words before lmp_lubcontact, e.g. mpirun -np 2 (default: one process)."""
     os.makedirs(outdir, exist_ok=True)
-    out = os.path.join(outdir, f"r{seed}.dat")
-    args = ["-var", "out", out, "-var", "pdf_prefix", os.path.join(outdir, f"pdf_r{seed}")]
-    if image_prefix:
-        args += ["-var", "images", "yes", "-var", "image_prefix", image_prefix]
-    args += deck_words(settings, rate, seed, extra)
     start = time.time()
-    run_deck("in.reversal", os.path.join(outdir, f"log.r{seed}"), args)
-    return seed, out, time.time() - start
+    words = realisation_words(settings, rate, seed, outdir, extra, image_prefix)
+    args = deck_command("in.reversal", os.path.join(outdir, f"log.r{seed}"), words)
+    subprocess.run(list(launch) + args, cwd=deck_dir(), check=True)
+    return seed, os.path.join(outdir, f"r{seed}.dat"), time.time() - start
 
 
 def finished(case_dir, seed):
@@ -159,7 +176,8 @@ def copy_realisation(source, case_dir, seed):
         shutil.copy2(os.path.join(source, name), os.path.join(case_dir, name))
 
 
-def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=None):
+def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=None,
+              engine=None):
     """Every realisation of every case, J at a time; returns {key: [tables]}.
 
     reuse: run nothing, read the r<seed>.dat an earlier run left in each dir (and
@@ -167,7 +185,10 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=N
     resume: run only the realisations that have not finished (see finished()).
     share_from: (root, since): a realisation that finished in another folder under
     root with the same identity() and a log written at since or later is copied
-    from there instead of run (not those that render snapshots)."""
+    from there instead of run (not those that render snapshots).
+    engine: how they run (engines.Engine; default: the local pool, one process each);
+    one that only writes a job script or prints the commands returns no tables of them."""
+    from . import engines       # which imports this module
     tasks = [(case, seed) for case in cases for seed in range(1, realisations + 1)]
     results = {case["key"]: [] for case in cases}
     if reuse:
@@ -195,24 +216,18 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=N
             print(f"reversal: {case['key']}, seed {seed}: the same run as {source}, copied",
                   flush=True)
         tasks = left
-        for case, seed in tasks:    # what each runs with, for later runs to find
-            os.makedirs(case["dir"], exist_ok=True)
-            with open(words_file(case["dir"], seed), "w") as f:
-                json.dump(case_identity(case, seed), f, indent=1)
+    for case, seed in tasks:    # what each runs with, for later runs to find
+        os.makedirs(case["dir"], exist_ok=True)
+        with open(words_file(case["dir"], seed), "w") as f:
+            json.dump(case_identity(case, seed), f, indent=1)
     done = 0
     t0 = time.time()
-    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run_one, case["settings"], case["rate"], seed, case["dir"],
-                               case.get("extra", ()),
-                               case.get("image_prefix") if seed == 1 else None): case["key"]
-                   for case, seed in tasks}
-        for future in concurrent.futures.as_completed(futures):
-            key = futures[future]
-            seed, out, wall = future.result()
-            results[key].append(analysis.read_table(out))
-            done += 1
-            print(f"reversal: {done}/{len(tasks)} done ({key}, seed {seed}, "
-                  f"{wall:.0f} s; {time.time() - t0:.0f} s elapsed)", flush=True)
+    for key, seed, out, wall in engines.launch(tasks, engine or engines.Engine(jobs=jobs),
+                                               resume):
+        results[key].append(analysis.read_table(out))
+        done += 1
+        print(f"reversal: {done}/{len(tasks)} done ({key}, seed {seed}, "
+              f"{wall:.0f} s; {time.time() - t0:.0f} s elapsed)", flush=True)
     return results
 
 

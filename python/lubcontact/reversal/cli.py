@@ -295,8 +295,8 @@ def main(argv=None):
     for fig in figures_to_run:
         ncases = len(settings["rates"]) if fig == "1" else len(sweep_cases(fig, args.scale))
         print(f"reversal: scale {args.scale}, figure {fig}, {settings['realisations']} realisations "
-              f"x {ncases} {'rates' if fig == '1' else 'cases'}, {args.jobs} at once, output in "
-              f"{args.out}", flush=True)
+              f"x {ncases} {'rates' if fig == '1' else 'cases'}, {engines.describe(engine)}, "
+              f"output in {args.out}", flush=True)
         if engine.runs_nothing and not args.no_run:     # a job script, or the commands
             cases = (figure1_cases(settings, args.out, extra) if fig == "1" else
                      sweep_run_cases(fig, settings, args.scale, args.out, extra))

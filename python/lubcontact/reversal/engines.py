@@ -49,6 +49,16 @@ class Engine:
         return self.kind == "slurm" or self.print_command
 
 
+def describe(engine):
+    """How the engine runs them, for the driver's first line."""
+    each = f"{engine.ranks} rank(s) each"
+    if engine.kind == "slurm":
+        return f"engine slurm (a job array), {each}"
+    if engine.kind == "partition":
+        return f"engine partition, {engine.jobs} per launch, {each}"
+    return f"{engine.jobs} at once, {each}" if engine.ranks > 1 else f"{engine.jobs} at once"
+
+
 def add_arguments(parser):
     parser.add_argument("--engine", choices=ENGINES, default="local",
                         help="how the realisations run: local (default: --jobs at once on this "

@@ -3,11 +3,16 @@
     /usr/bin/python3 -m lubcontact.reversal [--scale quick|paper] [--figure 1|2a|2b|2c|3|all]
                                             [--realisations R] [--jobs J] [--out DIR]
                                             [--override VAR VALUE] [--no-run | --resume] [--cost]
+                                            [--engine local|partition|slurm] [--print-command]
+                                            [--ranks-per-realisation M] [--checkpoint-every STEPS]
     /usr/bin/python3 -m lubcontact.reversal fidelity|convergence|compare|drag-check ...
 
 Each realisation is in.reversal (examples/reversal/, shipped with the package)
-run by lmp_lubcontact with its own seed (its own packing); J of them run at
-once, one MPI rank each. lmp_lubcontact is the build's (LUBCONTACT_BUILD_DIR,
+run by lmp_lubcontact with its own seed (its own packing), on M MPI ranks
+(--ranks-per-realisation, default 1). --engine local (the default) runs J of
+them at once; partition runs K = J at a time in one mpirun of LAMMPS's
+-partition mode; slurm writes DIR/<case>/job.sh, a job array, and runs
+nothing (engines.py; docs/tutorial_reversal.md section 10). lmp_lubcontact is the build's (LUBCONTACT_BUILD_DIR,
 see lubcontact.launcher_path()). DIR: --out, default results/reversal in the
 folder the driver is started from.
 
@@ -301,6 +306,7 @@ def main(argv=None):
             cases = (figure1_cases(settings, args.out, extra) if fig == "1" else
                      sweep_run_cases(fig, settings, args.scale, args.out, extra))
             runner.run_cases(cases, settings["realisations"], args.jobs, resume=args.resume,
+                             share_from=(args.out, 0.0 if args.resume else started),
                              engine=engine)
             print("reversal: when they have finished, the same command with --no-run "
                   "averages, draws and reports them", flush=True)

@@ -1,4 +1,8 @@
-"""Run realisations of in.reversal with lmp_lubcontact, J at a time, and average them.
+"""Run realisations of in.reversal with lmp_lubcontact and average them.
+
+How they run (J at a time on this machine, as LAMMPS partitions, or as a Slurm
+job array) is engines.py's; the words of each (realisation_words) are the same
+whichever runs it.
 
 A case is a dict: key, settings (of a scale, protocol.SCALES), rate, dir (its
 output folder), extra (-var words for the deck) and optionally image_prefix
@@ -216,10 +220,10 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=N
             print(f"reversal: {case['key']}, seed {seed}: the same run as {source}, copied",
                   flush=True)
         tasks = left
-    for case, seed in tasks:    # what each runs with, for later runs to find
-        os.makedirs(case["dir"], exist_ok=True)
-        with open(words_file(case["dir"], seed), "w") as f:
-            json.dump(case_identity(case, seed), f, indent=1)
+        for case, seed in tasks:    # what each runs with, for later runs to find
+            os.makedirs(case["dir"], exist_ok=True)
+            with open(words_file(case["dir"], seed), "w") as f:
+                json.dump(case_identity(case, seed), f, indent=1)
     done = 0
     t0 = time.time()
     for key, seed, out, wall in engines.launch(tasks, engine or engines.Engine(jobs=jobs),

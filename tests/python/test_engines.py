@@ -1,0 +1,242 @@
+"""The driver's engines (lubcontact.reversal --engine local|partition|slurm): the same
+tables from each, their commands and scripts, checkpoints by the shared contract,
+and bad input refused before anything is written."""
+
+import json
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+from conftest import REPO, subprocess_env
+from lubcontact import reversal
+from lubcontact.reversal import engines, runner, slurm
+
+# a protocol of seconds at N 120 (the tiny run of test_reversal.py), one rate
+TINY = ["--override", "rates", "0.01", "--override", "N", "120", "--override", "pre_strain", "0.3",
+        "--override", "rest_strain", "0.05", "--override", "post_strain", "0.3",
+        "--override", "npoints", "4", "--override", "per_decade", "2"]
+
+
+def driver(args):
+    """The driver in a child process (whose mpirun children must not see this process's
+    MPI, conftest.subprocess_env); returns its output."""
+    env = dict(subprocess_env(), PYTHONPATH=os.path.join(REPO, "python"))
+    return subprocess.run([sys.executable, "-m", "lubcontact.reversal"] + args, env=env,
+                          check=True, capture_output=True, text=True).stdout
+
+
+def outputs(case_dir, realisations):
+    """{name: bytes} of every realisation's table and PDF(h) snapshots, and its words."""
+    names = [f"{p}r{s}{x}" for s in range(1, realisations + 1)
+             for p, x in (("", ".dat"), ("pdf_", "_steady.dat"), ("pdf_", "_rest.dat"),
+                          ("pdf_", "_reversed.dat"), ("words.", ".json"))]
+    return {n: open(os.path.join(case_dir, n), "rb").read() for n in names}
+
+
+def run_job_script(path, seeds, launch):
+    for seed in seeds:
+        env = dict(subprocess_env(), SLURM_ARRAY_TASK_ID=str(seed), LAUNCH=launch)
+        subprocess.run(["bash", path], env=env, check=True)
+
+
+@pytest.mark.ranks
+@pytest.mark.parametrize("ranks,realisations", [(1, 2), (2, 1)])
+def test_three_engines_give_the_same_tables_bitwise(tmp_path, ranks, realisations):
+    common = TINY + ["--realisations", str(realisations), "--ranks-per-realisation", str(ranks)]
+    jobs = ["--jobs", str(2 // ranks)]
+    got = {}
+    driver(["--out", str(tmp_path / "local")] + common + jobs)
+    got["local"] = outputs(tmp_path / "local/gdot_0.01", realisations)
+    driver(["--out", str(tmp_path / "partition"), "--engine", "partition"] + common + jobs)
+    got["partition"] = outputs(tmp_path / "partition/gdot_0.01", realisations)
+    # the command --print-command prints is the one the engine runs
+    printed = driver(["--out", str(tmp_path / "printed"), "--engine", "partition",
+                      "--print-command"] + common + jobs)
+    printed = [line for line in printed.splitlines() if line.startswith("cd ")]
+    assert len(printed) == realisations if ranks == 2 else len(printed) == 1
+    assert f"-partition {2 // ranks}x{ranks}" in printed[0] and " -np 2 " in printed[0]
+    assert not (tmp_path / "printed/gdot_0.01/r1.dat").exists()
+    for line in printed:
+        subprocess.run(line, shell=True, check=True, env=subprocess_env())
+    got["printed"] = outputs(tmp_path / "printed/gdot_0.01", realisations)
+    driver(["--out", str(tmp_path / "slurm"), "--engine", "slurm"] + common)
+    job = tmp_path / "slurm/gdot_0.01/job.sh"
+    subprocess.run(["bash", "-n", str(job)], check=True)
+    assert f"#SBATCH --array={slurm.array_spec(range(1, realisations + 1))}\n" in job.read_text()
+    run_job_script(str(job), range(1, realisations + 1), "env" if ranks == 1 else "mpirun -np 2")
+    got["slurm"] = outputs(tmp_path / "slurm/gdot_0.01", realisations)
+    for name in got["local"]:
+        for engine in ("partition", "printed", "slurm"):
+            left, right = got["local"][name], got[engine][name]
+            if name.startswith("words."):
+                assert json.loads(left) == json.loads(right), (engine, name)
+            else:
+                assert left == right, (engine, name)
+    for engine in got:
+        log = (tmp_path / engine / "gdot_0.01/log.r1").read_text()
+        assert "reversal: done" in log and f" on {ranks} procs for " in log, engine
+    # what the tasks wrote is averaged, drawn and reported by --no-run
+    driver(["--out", str(tmp_path / "slurm"), "--no-run"] + common)
+    assert (tmp_path / "slurm/report.md").exists()
+
+
+def test_partition_wrapper_gives_each_partition_its_own_values(tmp_path, capsys):
+    args = ["--out", str(tmp_path), "--engine", "partition", "--print-command", "--jobs", "3",
+            "--realisations", "4", "--ranks-per-realisation", "2",
+            "--mpirun", "srun -n"] + TINY
+    reversal.main(args + ["--override", "pair_options", "series paper"])
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("cd ")]
+    assert len(lines) == 2          # realisations 1-3, then 4
+    assert " srun -n 6 " in lines[0] and "-partition 3x2" in lines[0]
+    assert " srun -n 2 " in lines[1] and "-partition 1x2" in lines[1]
+    assert "-var pair_options 'series paper'" in lines[0]    # the same for all: command line
+    wrapper = (tmp_path / "gdot_0.01/in.partition.r1-3").read_text().splitlines()
+    d = tmp_path / "gdot_0.01"
+    assert "variable seed world 1 2 3" in wrapper
+    assert f"variable out world {d}/r1.dat {d}/r2.dat {d}/r3.dat" in wrapper
+    # realisation 1 renders the snapshots; the others take the deck's default
+    assert "variable images world yes no no" in wrapper
+    assert wrapper[-2:] == ["log ${lubcontact_log}", "include in.reversal"]
+    assert (tmp_path / "gdot_0.01/in.partition.r4").exists()
+    assert not (d / "r1.dat").exists()
+    assert engines.lammps_word("/a b/c") == '"/a b/c"'
+    assert engines.lammps_word('say "x" $y') == "'say \"x\" $y'"
+    assert engines.lammps_word("") == '""'
+
+
+def test_the_decks_define_what_the_wrapper_sets_with_index_only():
+    # LAMMPS ignores an index definition of a variable that exists (the wrapper's world
+    # variable); a definition of another style, or a delete, would undo the wrapper's
+    import glob
+    folder = os.path.dirname(engines.deck_path())
+    texts = [open(p).read() for p in glob.glob(os.path.join(folder, "*"))
+             + [os.path.join(folder, "..", "packing", "in.packing")] if os.path.isfile(p)]
+    for name in ("seed", "out", "pdf_prefix", "images", "image_prefix", "checkpoint", "resume",
+                 "checkpoint_every"):
+        styles = {m for t in texts for m in re.findall(r"variable\s+" + name + r"\s+(\w+)", t)}
+        assert styles <= {"index"}, (name, styles)
+    assert {"seed", "out", "pdf_prefix", "images", "image_prefix"} <= set(engines.deck_defaults())
+
+
+@pytest.mark.parametrize("words,message", [
+    (["--engine", "cluster"], "invalid choice: 'cluster'"),
+    (["--ranks", "3", "--ranks-per-realisation", "2"], "--ranks 3: expected a multiple"),
+    (["--ranks", "4", "--jobs", "3", "--ranks-per-realisation", "2"], "is not --jobs 3 times"),
+    (["--ranks-per-realisation", "0"], "--ranks-per-realisation 0: expected 1 or more"),
+    (["--print-command", "--no-run"], "takes no --no-run"),
+    (["--checkpoint-every", "0"], "--checkpoint-every 0: expected steps > 0"),
+    (["--mpirun", ""], "--mpirun: expected"),
+])
+def test_bad_engine_input_is_refused_before_anything_is_written(tmp_path, capsys, words,
+                                                                message):
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as refused:
+        reversal.main(["--out", str(out)] + words + TINY)
+    assert refused.value.code == 2 and message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_checkpoint_every_is_refused_while_the_deck_takes_no_checkpoints(tmp_path, capsys,
+                                                                         monkeypatch):
+    monkeypatch.setattr(engines, "deck_takes", lambda name: False)
+    with pytest.raises(SystemExit):
+        reversal.main(["--out", str(tmp_path / "out"), "--checkpoint-every", "1000"] + TINY)
+    assert "defines no variable checkpoint" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_checkpoint_words_follow_the_shared_contract(tmp_path, monkeypatch):
+    d = str(tmp_path)
+    plain, every = engines.Engine(), engines.Engine(checkpoint_every=500)
+    prefix = os.path.join(d, "ckpt.r3")
+    assert engines.checkpoint_words(d, 3, plain, resume=True) == []
+    assert engines.checkpoint_words(d, 3, every, resume=True) == \
+        ["-var", "checkpoint", prefix, "-var", "checkpoint_every", "500"]
+    open(prefix + ".state", "w").close()
+    assert engines.checkpoint_words(d, 3, every, resume=False)[-2:] == ["checkpoint_every", "500"]
+    assert engines.checkpoint_words(d, 3, every, resume=True)[-3:] == ["-var", "resume", "yes"]
+    assert engines.checkpoint_words(d, 3, plain, resume=True) == \
+        ["-var", "checkpoint", prefix, "-var", "resume", "yes"]
+    # they do not change what is simulated
+    words = runner.deck_words(reversal.SCALES["quick"], 0.01, 3)
+    assert runner.identity(words + engines.checkpoint_words(d, 3, every, True)) == \
+        runner.identity(words)
+    # the local engine passes them, and a resumed run keeps the log it continues
+    (tmp_path / "log.r3").write_text("first part\n")
+    (tmp_path / "log.r3.1").write_text("older\n")
+    seen = []
+
+    def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+        seen.append(list(extra))
+        return seed, os.path.join(outdir, f"r{seed}.dat"), 0.0
+
+    monkeypatch.setattr(runner, "run_one", run_one)
+    case = dict(key="k", dir=d, settings=reversal.SCALES["quick"], rate=0.01)
+    list(engines.launch([(case, 3)], every, resume=True))
+    assert seen[0][-3:] == ["-var", "resume", "yes"]
+    assert (tmp_path / "log.r3.2").read_text() == "first part\n"
+    assert not (tmp_path / "log.r3").exists()
+
+
+def test_slurm_script_resumes_from_a_checkpoint_and_skips_what_finished(tmp_path, monkeypatch,
+                                                                        capsys):
+    # the script's words without LAMMPS: LMP is a script that writes them down
+    monkeypatch.setattr(engines, "deck_takes", lambda name: True)
+    fake = tmp_path / "fake_lmp"
+    fake.write_text('#!/bin/sh\nprintf "%s\\n" "$@" > "$WORDS_TO"\n')
+    fake.chmod(0o755)
+    out = tmp_path / "out"
+    reversal.main(["--out", str(out), "--engine", "slurm", "--realisations", "5",
+                   "--checkpoint-every", "700", "--ranks-per-realisation", "4"] + TINY)
+    job = out / "gdot_0.01/job.sh"
+    text = job.read_text()
+    assert "#SBATCH --array=1-5" in text and "#SBATCH --ntasks=4" in text
+    assert "LAUNCH=${LAUNCH:-srun}" in text and "sbatch " + str(job) in capsys.readouterr().out
+
+    def words(seed):
+        env = dict(subprocess_env(), SLURM_ARRAY_TASK_ID=str(seed), LAUNCH="env",
+                   LMP=str(fake), WORDS_TO=str(tmp_path / f"words{seed}"))
+        subprocess.run(["bash", str(job)], env=env, check=True)
+        return (tmp_path / f"words{seed}").read_text().split("\n")[:-1]
+
+    d = out / "gdot_0.01"
+    first = words(2)
+    assert first[first.index("-log") + 1] == str(d / "log.r2")
+    assert ["-var", "checkpoint", str(d / "ckpt.r2"), "-var", "checkpoint_every", "700"] == \
+        first[-6:]
+    # the words are the local engine's
+    case = reversal.cli.figure1_cases(dict(reversal.SCALES["quick"], rates=(0.01,), N=120,
+                                           pre_strain=0.3, rest_strain=0.05, post_strain=0.3,
+                                           npoints=4, per_decade=2), str(out), [])[0]
+    local, _ = engines.task_words(case, 2, engines.Engine(checkpoint_every=700), False)
+    assert first[first.index("-nocite") + 1:] == local
+    (d / "ckpt.r2.state").write_text("")
+    (d / "log.r2").write_text("killed\n")
+    again = words(2)
+    assert again[-3:] == ["-var", "resume", "yes"] and (d / "log.r2.1").read_text() == "killed\n"
+    # a finished realisation is not run again
+    (d / "r2.dat").write_text("# phase strain s\n1 0.5 1.0\n")
+    (d / "log.r2").write_text("reversal: done\n")
+    os.remove(tmp_path / "words2")
+    words_file = tmp_path / "words2"
+    env = dict(subprocess_env(), SLURM_ARRAY_TASK_ID="2", LAUNCH="env", LMP=str(fake),
+               WORDS_TO=str(words_file))
+    done = subprocess.run(["bash", str(job)], env=env, check=True, capture_output=True, text=True)
+    assert "finished already" in done.stdout and not words_file.exists()
+    # --resume writes the array of what has not finished
+    reversal.main(["--out", str(out), "--engine", "slurm", "--realisations", "5", "--resume"]
+                  + TINY)
+    assert "#SBATCH --array=1,3-5" in job.read_text()
+    assert slurm.array_spec([1, 2, 3, 5, 7, 8]) == "1-3,5,7-8"
+
+
+def test_help_names_the_engines():
+    text = subprocess.run([sys.executable, "-m", "lubcontact.reversal", "--help"],
+                          capture_output=True, text=True, check=True,
+                          env=dict(os.environ, COLUMNS="200")).stdout
+    for flag in ("--engine {local,partition,slurm}", "--ranks-per-realisation M",
+                 "--print-command", "--checkpoint-every STEPS", "--ranks P", "--mpirun WORDS"):
+        assert flag in text

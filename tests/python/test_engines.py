@@ -240,3 +240,13 @@ def test_help_names_the_engines():
     for flag in ("--engine {local,partition,slurm}", "--ranks-per-realisation M",
                  "--print-command", "--checkpoint-every STEPS", "--ranks P", "--mpirun WORDS"):
         assert flag in text
+
+
+def test_local_print_command_is_mpirun_per_realisation(tmp_path, capsys):
+    reversal.main(["--out", str(tmp_path), "--print-command", "--ranks-per-realisation", "2",
+                   "--jobs", "1", "--realisations", "2"] + TINY)
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("cd ")]
+    assert len(lines) == 2 and all(" && mpirun -np 2 " in line for line in lines)
+    d = tmp_path / "gdot_0.01"
+    assert f"-in in.reversal -log {d}/log.r2 -screen none -nocite -var out {d}/r2.dat" in lines[1]
+    assert not (d / "r1.dat").exists() and (d / "words.r1.json").exists()

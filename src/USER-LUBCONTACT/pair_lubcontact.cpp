@@ -695,6 +695,11 @@ void PairLubContact::init_style()
 #endif
 
   dt = update->dt;
+  // each run orders the first list it builds, as the first run of a new pair
+  // style (after read_restart) does, so that the order of the sums, and with
+  // it the last bits of the forces, does not depend on whether a run just
+  // before (a 'run 0', say) was in this process
+  last_list_build = -1000;
 
   if (kernel == Kernel::Simd && LUBCONTACT_BATCH_WIDTH == 0)
     error->all(

@@ -159,3 +159,30 @@ def test_every_variable_that_changes_the_run_is_in_the_identity():
     compared = set(re.findall(r"\$\{ck_id_(\w+)\}", text["checkpoint_resume.lmp"]))
     assert written == compared
     assert written == variables - NOT_IDENTITY
+
+
+def test_a_run_continued_from_a_restart_file_sums_in_the_order_of_one_continued_in_memory(
+        tmp_path):
+    """pair lubcontact orders each run's first neighbour list (init_style), as the
+    first run after read_restart does: a run that starts two steps after the list
+    of the run before was built sums its pairs in the same order, to the last bit,
+    as a run started from a restart file written there."""
+    from conftest import pack_suspension, run_deck, shear_commands
+    data = str(tmp_path / "packing.data")
+    L = pack_suspension(data, N=150, phi=0.5)
+    thermo = ["thermo_modify format float %.17g", "thermo 10"]
+    # the restart file keeps the positions in memory (checkpoint.lmp: with fix
+    # deform's remap v a second write_restart takes them through its round trip)
+    first = shear_commands(data, L) + thermo + [
+        "run 100 post no", "run 2 post no", f"write_restart {tmp_path}/at102.restart",
+        "write_restart /dev/null", "run 2 post no", "run 100 post no"]
+    again = [f"read_restart {tmp_path}/at102.restart"] + shear_commands(data, L, read=False) \
+        + thermo + ["run 2 post no", "run 100 post no"]
+    lines = []
+    for commands in (first, again):
+        rc, screen, log = run_deck(commands, tmp_path, timeout=120)
+        assert rc == 0, screen[-2000:]
+        lines.append({int(w[0]): w[1:] for w in (line.split() for line in log.splitlines())
+                      if len(w) == 8 and w[0].isdigit() and int(w[0]) > 102})
+    assert sorted(lines[0]) == sorted(lines[1]) and len(lines[0]) >= 10
+    assert lines[0] == lines[1]

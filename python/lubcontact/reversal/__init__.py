@@ -18,18 +18,21 @@ from .accuracy import benchmark_accuracy, benchmark_accuracy_text
 from .cli import apply_overrides, main, run_figure1, run_sweep
 from .cost import core_hours, cost_text, loop_time, measure_cost
 from .figures import FIG1_PANELS, case_pdfs, draw, fig3_panels, line_data, sweep_panels
-from .protocol import (DECK_SWITCHES, RAMP_OFF, SCALES, SWEEP_ALIASES, SWEEPS, protocol_steps,
-                       reversed_rate, sweep_cases)
+from .protocol import (DECK_SWITCHES, PROTOCOL_OFF, RAMP_OFF, REST_STILL_TIME, SCALES,
+                       SWEEP_ALIASES, SWEEPS, phase_steps, protocol_steps, reversed_rate,
+                       sweep_cases)
 from .criteria import CRITERIA, Paper, agrees, figure1_shapes, sweep_shapes
 from .measure import Estimate, estimates, measurements, ratio
 from .report import figure1_report, sweep_report, wall_text
 from .runner import average_cases, finished, launcher, run_cases, run_deck, run_one, write_csv
 
-__all__ = ["CRITERIA", "DECK_SWITCHES", "Estimate", "FIG1_PANELS", "Paper", "RAMP_OFF", "SCALES", "SWEEPS",
+__all__ = ["CRITERIA", "DECK_SWITCHES", "Estimate", "FIG1_PANELS", "PROTOCOL_OFF", "Paper", "RAMP_OFF",
+           "REST_STILL_TIME", "SCALES", "SWEEPS",
            "SWEEP_ALIASES", "agrees", "apply_overrides", "average_cases", "benchmark_accuracy",
            "benchmark_accuracy_text", "case_pdfs", "core_hours", "cost_text", "draw", "estimates",
            "fig3_panels", "figure1_report", "figure1_shapes",
            "finished", "launcher", "line_data", "loop_time", "main", "measure_cost",
-           "measurements", "protocol_steps", "ratio", "reversed_rate", "run_cases", "run_deck",
+           "measurements", "phase_steps", "protocol_steps", "ratio", "reversed_rate", "run_cases",
+           "run_deck",
            "run_figure1", "run_one", "run_sweep", "sweep_cases", "sweep_panels", "sweep_report",
            "sweep_shapes", "wall_text", "write_csv"]

@@ -5,7 +5,7 @@ import os
 import re
 import time
 
-from .protocol import protocol_steps
+from .protocol import PROTOCOL_OFF, REST_STILL_TIME, phase_steps, protocol_option, protocol_steps
 from .runner import run_deck
 
 
@@ -41,20 +41,43 @@ def measure_cost(settings, outdir, steps=500, warmup=200):
     with open(log) as f:
         seconds, procs, nsteps, atoms = loop_time(f.read())
     per_step = seconds / nsteps
+    still = protocol_option(settings, "rest_until_still")
     return dict(N=atoms, procs=procs, steps=nsteps, seconds=seconds, seconds_per_step=per_step,
                 gdot=rate, steps_per_realisation={f"{r:g}": protocol_steps(settings, r)
                                                   for r in settings["rates"]},
+                steps_per_phase={f"{r:g}": phase_steps(settings, r) for r in settings["rates"]},
+                protocol={k: settings.get(k, v) for k, v in PROTOCOL_OFF.items()},
+                rest_still_time=settings.get("rest_still_time", REST_STILL_TIME) if still else None,
                 realisations=settings["realisations"],
                 core_hours=core_hours(settings, per_step),
                 date=time.strftime("%Y-%m-%d %H:%M"), host=os.uname().nodename)
 
 
+PHASE_NAMES = dict(fast="fast pre-shear", pre="pre-shear", rest="rest", post="reversed shear")
+
+
+def phase_text(cost):
+    """The steps per phase of one realisation at each rate, one line each (results of
+    measure_cost() from before the phases were listed have none: '')."""
+    lines = []
+    for rate, phases in cost.get("steps_per_phase", {}).items():
+        parts = ", ".join(f"{PHASE_NAMES[k]} {n:,}" for k, n in phases.items() if n or k != "fast")
+        lines.append(f"  gdot {rate}: {parts}; total {sum(phases.values()):,} steps")
+    if cost.get("rest_still_time") is not None:
+        lines.append(f"  (rest until still: its measured length at N 5000, time "
+                     f"{cost['rest_still_time']:g}, protocol.REST_STILL_TIME)")
+    return "\n".join(lines)
+
+
 def cost_text(cost):
-    """The core-hour estimate as a sentence, from a measure_cost() result."""
+    """The core-hour estimate as a sentence, from a measure_cost() result, and the steps
+    per phase."""
     steps = ", ".join(f"{n:.3g} steps at gdot {r}" for r, n in cost["steps_per_realisation"].items())
+    phases = phase_text(cost)
     return (f"Paper-scale cost: {cost['steps']} steps of in.cost at N = {cost['N']}, gdot "
             f"{cost['gdot']:g}, on {cost['procs']} core took {cost['seconds']:.2f} s "
             f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}). "
             f"One realisation of the protocol is {steps}; "
             f"{cost['realisations']} realisations per rate make about "
-            f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed).")
+            f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed)."
+            + (f"\nSteps per phase of one realisation:\n{phases}" if phases else ""))

@@ -51,6 +51,22 @@ RAMP_OFF = dict(ramp=False, ramp_strain=0.01, ramp_floor=0.001, ramp_stiffness=F
                 post_rate=1.0)
 DECK_SWITCHES = ("ramp", "ramp_stiffness")    # yes/no in the deck
 
+# The cheaper pre-shear and rest (in.reversal): fast_pre_strain of the pre-shear
+# at fast_pre_rate times gdot (no points), and rest_until_still, the rest ended
+# once the largest surface speed times the rest's time left is below still_tol d.
+# These are the deck's defaults: the driver passes them only when they differ.
+PROTOCOL_OFF = dict(fast_pre_strain=0.0, fast_pre_rate=1.0, rest_until_still=False,
+                    still_tol=1e-5)
+
+# The rest's length with rest_until_still yes, for the step count: the time (in the
+# decks' time unit, rate-independent: the speeds left at cessation scale with gdot and
+# the rest's length with 1/gdot) after which one realisation at N 5000, gdot 1e-3 was
+# still, measured for this estimate (bench/NOTES.md, "Paper-scale cost"; rerun: the
+# in.reversal command there, the time in its log's 'the rest was still after' line).
+# Measured, not computed: protocol_steps() takes settings["rest_still_time"] instead
+# when given.  It holds for k_rep 0: a repulsion keeps the rest moving (Fig. 3's sets).
+REST_STILL_TIME = None
+
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
 SCALES = {
@@ -59,10 +75,10 @@ SCALES = {
     # ramp, which gives the Stokes-limit transient for 3 % more steps (performance.md)
     "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
                   rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
-                  **dict(RAMP_OFF, ramp=True)),
+                  **dict(RAMP_OFF, ramp=True), **PROTOCOL_OFF),
     "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
                   rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8,
-                  **RAMP_OFF),
+                  **RAMP_OFF, **PROTOCOL_OFF),
 }
 
 # The sweeps of Figs. 2 and 3: one ensemble per case (parameter set of
@@ -120,12 +136,28 @@ def reversed_rate(settings, strain):
                                                  strain / settings["ramp_strain"]))
 
 
-def protocol_steps(settings, rate):
-    """Timesteps of one realisation of in.reversal at a rate, as the deck rounds them."""
+def protocol_option(settings, key):
+    """A setting of PROTOCOL_OFF, its default when the settings lack it."""
+    return settings.get(key, PROTOCOL_OFF[key])
+
+
+def phase_steps(settings, rate):
+    """{phase: timesteps} of one realisation of in.reversal at a rate, as the deck
+    rounds them: fast (the fast part of the pre-shear), pre (the rest of it), rest
+    (with rest_until_still its measured length: REST_STILL_TIME), post."""
     per = rate * settings["dt"]
     n = settings["npoints"]
-    pre = n * round(settings["pre_strain"] / (per * n))
+    fast_strain = protocol_option(settings, "fast_pre_strain")
+    fast = round(fast_strain / (per * protocol_option(settings, "fast_pre_rate"))) \
+        if fast_strain > 0 else 0
+    pre = n * round((settings["pre_strain"] - fast_strain) / (per * n))
     rest = n * round(settings["rest_strain"] / (per * n))
+    if protocol_option(settings, "rest_until_still"):
+        still = settings.get("rest_still_time", REST_STILL_TIME)
+        if still is None:
+            raise ValueError("rest_until_still: the rest's length is measured, not known here: "
+                             "give rest_still_time (REST_STILL_TIME is not set)")
+        rest = min(rest, round(still / settings["dt"]))
     # the log-spaced points run up to strain 0.1, each interval at its own rate
     strain, log_part = 0.0, 0
     for k in range(4 * settings["per_decade"] + 1):
@@ -136,4 +168,9 @@ def protocol_steps(settings, rate):
             strain += steps * per * f
     f = settings["post_rate"]
     post = log_part + n * round((settings["post_strain"] - 0.1) / (per * f * n))
-    return pre + rest + post
+    return dict(fast=fast, pre=pre, rest=rest, post=post)
+
+
+def protocol_steps(settings, rate):
+    """Timesteps of one realisation of in.reversal at a rate, as the deck rounds them."""
+    return sum(phase_steps(settings, rate).values())

@@ -27,7 +27,7 @@ import time
 
 from .. import analysis
 from .. import launcher_path as launcher
-from .protocol import DECK_SWITCHES
+from .protocol import DECK_SWITCHES, PROTOCOL_OFF
 
 DATA_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 DECK_DIR = os.path.join(DATA_DIR, "examples", "reversal")
@@ -61,6 +61,13 @@ def deck_words(settings, rate, seed, extra=()):
         args += ["-var", key, str(settings[key])]
     for key in DECK_SWITCHES:
         args += ["-var", key, "yes" if settings[key] else "no"]
+    # the cheaper pre-shear and rest, only where they differ from the deck's defaults
+    # (so that the words, and the identity of earlier runs, stay as they were)
+    for key, default in PROTOCOL_OFF.items():
+        value = settings.get(key, default)
+        if value != default:
+            args += ["-var", key, ("yes" if value else "no") if isinstance(default, bool)
+                     else str(value)]
     return args + list(extra)
 
 

@@ -53,7 +53,7 @@ DECK_SWITCHES = ("ramp", "ramp_stiffness")    # yes/no in the deck
 
 # The cheaper pre-shear and rest (in.reversal): fast_pre_strain of the pre-shear
 # at fast_pre_rate times gdot (no points), and rest_until_still, the rest ended
-# once the largest surface speed times the rest's time left is below still_tol d.
+# once the largest sphere speed times the rest's time left is below still_tol d.
 # These are the deck's defaults: the driver passes them only when they differ.
 PROTOCOL_OFF = dict(fast_pre_strain=0.0, fast_pre_rate=1.0, rest_until_still=False,
                     still_tol=1e-5)

@@ -46,6 +46,18 @@ STOCK_MODEL_TEXT = (
     "snapshots.")
 
 
+def protocol_text(settings):
+    """The pre-shear and the rest of a scale's protocol, in words."""
+    fast = settings.get("fast_pre_strain", 0.0)
+    pre = f"pre-shear strain {settings['pre_strain']}"
+    if fast > 0:
+        pre += f" (its first {fast:g} at {settings['fast_pre_rate']:g} times the rate)"
+    rest = f"rest {settings['rest_strain']}/gdot"
+    if settings.get("rest_until_still"):
+        rest += f" or until still (still_tol {settings['still_tol']:g} d)"
+    return f"{pre}, {rest}"
+
+
 def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshots=(), cost=None,
                    realisations=None, model=None, convergence=None):
     """DIR/report.md of the Fig. 1 run: the section-7 shapes, snapshots, the cost;
@@ -57,8 +69,8 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
     lines = [f"# Shear reversal, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = "
              + ", ".join(f"{stokes_number(r):g}" for r in rates)
-             + f", dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
-             f"{settings['rest_strain']}/gdot, {settings['realisations']} realisations per rate; "
+             + f", dt = {settings['dt']}, {protocol_text(settings)}, "
+             f"{settings['realisations']} realisations per rate; "
              f"parameters: potentials/ness_sun.lubcontact `base`. " + wall_text(walls), "",
              *([STOCK_MODEL_TEXT, ""] if model == "stock" else []),
              f"Numbers below are for St = {stokes_number(rates[-1]):g}, ± the standard error "
@@ -127,8 +139,7 @@ def sweep_report(figure, cases, means, settings, scale, outdir, figure_paths, wa
            for c in cases if realisations and realisations.get(c["key"])}
     lines = [f"# Fig. {figure}: {spec['title']}, scale `{scale}`", "",
              f"N = {settings['N']}, phi = {settings['phi']}, St = {stokes_number(cases[0]['rate']):g}, "
-             f"dt = {settings['dt']}, pre-shear strain {settings['pre_strain']}, rest "
-             f"{settings['rest_strain']}/gdot unless the case says otherwise, "
+             f"dt = {settings['dt']}, {protocol_text(settings)} unless the case says otherwise, "
              f"{settings['realisations']} realisations per case. " + wall_text(walls), "",
              "| case | parameter set, changed settings | " + " | ".join(h for h, _ in SWEEP_COLUMNS) + " |",
              "| --- | --- |" + " --- |" * len(SWEEP_COLUMNS)]

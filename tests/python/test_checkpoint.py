@@ -67,18 +67,27 @@ def test_the_checkpoints_are_at_the_run_breaks_and_phase_ends(tmp_path):
     assert "reversal: done" in log
 
 
-@pytest.mark.parametrize("ramp", ["no", "yes"])
-def test_a_resumed_run_writes_the_uninterrupted_table_bitwise(tmp_path, ramp):
-    full, log, _ = deck(tmp_path, "full", "-var", "ramp", ramp)
+# the cheaper protocol's options but the rest until still: a fast pre-shear,
+# only fix deform's rate changed at cessation and reversal, the spins reset
+CHEAP = ("-var", "fast_pre_strain", "0.01", "-var", "fast_pre_rate", "3",
+         "-var", "flow_change", "rate", "-var", "spin_reset", "yes")
+
+
+@pytest.mark.parametrize("ramp, options", [("no", ()), ("yes", ()), ("no", CHEAP)],
+                         ids=["ramp no", "ramp yes", "cheaper protocol"])
+def test_a_resumed_run_writes_the_uninterrupted_table_bitwise(tmp_path, ramp, options):
+    words = ("-var", "ramp", ramp) + options
+    full, log, _ = deck(tmp_path, "full", *words)
     every = checkpoints(log)
     reference = full.read_text()
+    if options:
+        assert "fast pre-shear to strain" in log
     # stop after each checkpoint in turn (checkpoint_quit) and resume
     for n, (_, _, label) in enumerate(every, start=1):
-        out, stopped, rc = deck(tmp_path, "part", "-var", "ramp", ramp, "-var",
-                                "checkpoint_quit", str(n))
+        out, stopped, rc = deck(tmp_path, "part", *words, "-var", "checkpoint_quit", str(n))
         assert rc == 0 and "reversal: done" not in stopped
         assert f"stopping after checkpoint {n}" in stopped
-        out, resumed, _ = deck(tmp_path, "part", "-var", "ramp", ramp, "-var", "resume", "yes")
+        out, resumed, _ = deck(tmp_path, "part", *words, "-var", "resume", "yes")
         assert f"continuing from checkpoint {n} " in resumed and f"at {label}," in resumed
         assert "reversal: done" in resumed
         assert out.read_text() == reference, (n, label)
@@ -186,3 +195,34 @@ def test_a_run_continued_from_a_restart_file_sums_in_the_order_of_one_continued_
                       if len(w) == 8 and w[0].isdigit() and int(w[0]) > 102})
     assert sorted(lines[0]) == sorted(lines[1]) and len(lines[0]) >= 10
     assert lines[0] == lines[1]
+
+
+def test_a_run_resumed_after_a_rest_until_still_differs_only_in_round_off(tmp_path):
+    """rest_until_still yes takes no checkpoint within the rest; resumed at the
+    rest's end or after, the table is the uninterrupted one's but for the
+    pressures of the tangential forces, zero but for round-off (r . F_t = 0),
+    whose round-off differs: some tallies are summed in another order."""
+    words = ("-var", "rest_until_still", "yes", "-var", "still_tol", "0.0005")
+    full, log, _ = deck(tmp_path, "full", *words)
+    assert "in.reversal: the rest was still after" in log
+    labels = [label for _, _, label in checkpoints(log)]
+    assert "phase2_loop" not in labels
+    n = labels.index("phase2_end") + 1
+    deck(tmp_path, "part", *words, "-var", "checkpoint_quit", str(n))
+    out, resumed, _ = deck(tmp_path, "part", *words, "-var", "resume", "yes")
+    assert f"continuing from checkpoint {n} " in resumed
+    ref, got = (p.read_text().splitlines() for p in (full, out))
+    assert len(ref) == len(got)
+    names = ref[0].split()[1:]
+    round_off = {names.index("P_lt"), names.index("P_ct")}
+    pressure = names.index("P")
+    for a, b in zip(ref, got):
+        if a.startswith("#"):
+            assert a == b
+            continue
+        x, y = a.split(), b.split()
+        for j, (u, v) in enumerate(zip(x, y)):
+            if j in round_off:
+                assert abs(float(u) - float(v)) <= 1e-12 * abs(float(x[pressure])), (names[j], a)
+            else:
+                assert u == v, (names[j], a, b)

@@ -86,6 +86,11 @@ FixLubContactDrag::FixLubContactDrag(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
   restart_global = 1;
   respa_level_support = 0;
+  // the drag is an external force (the fluid's on the spheres): like fix
+  // addforce, efield and wall, it tallies a virial only under fix_modify
+  // virial yes
+  virial_global_flag = virial_peratom_flag = 1;
+  thermo_virial = 0;
 }
 
 FixLubContactDrag::~FixLubContactDrag()
@@ -198,8 +203,9 @@ void FixLubContactDrag::check_stability(double eta_scaled)
                WHERE, update->dt, limit, ACCURATE_FRACTION * limit);
 }
 
-void FixLubContactDrag::post_force(int /*vflag*/)
+void FixLubContactDrag::post_force(int vflag)
 {
+  v_init(vflag);
   if (atom->nmax > nmax) {
     nmax = atom->nmax;
     memory->destroy(drag);
@@ -215,11 +221,10 @@ void FixLubContactDrag::post_force(int /*vflag*/)
   const double *h = domain->h;
   using LubContact::Vec3;
   const Vec3 lower{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
+  const Vec3 centre = lower + 0.5 * Vec3{h[0] + h[5] + h[4], h[1] + h[3], h[2]};
   const LubContact::ImposedFlow flow = (origin == Origin::Lower)
       ? LubContact::streaming_flow(domain->h_inv, domain->h_rate, domain->boxlo, domain->h_ratelo)
-      : LubContact::box_flow(domain->h_inv, domain->h_rate,
-                             lower + 0.5 * Vec3{h[0] + h[5] + h[4], h[1] + h[3], h[2]},
-                             Vec3{0.0, 0.0, 0.0});
+      : LubContact::box_flow(domain->h_inv, domain->h_rate, centre, Vec3{0.0, 0.0, 0.0});
   const Vec3 spin = LubContact::flow_spin(flow);
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
@@ -239,6 +244,13 @@ void FixLubContactDrag::post_force(int /*vflag*/)
     LubContact::store3(torque[i], Vec3::load(torque[i]) + d.torque);
     LubContact::store3(drag[i], d.force);
     LubContact::store3(drag[i] + 3, d.torque);
+    // the moment of the drag about the box centre, at the position the flow
+    // was taken at, whatever the origin (docs/physics.rst, "The drag's stress")
+    if (evflag) {
+      double w[6];
+      LubContact::drag_virial(d.force, Vec3::load(x[i]) - centre, w);
+      v_tally(i, w);
+    }
   }
   power_step = -1;
 }

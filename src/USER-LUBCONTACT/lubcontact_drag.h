@@ -46,6 +46,21 @@ inline double drag_power(double eta, double a, const SphereDrag &d)
       dot(d.torque, d.torque) / rotational_drag_coefficient(eta, a);
 }
 
+// The drag's virial, in LAMMPS's Voigt order xx yy zz xy xz yz as the
+// force-applying fixes tally it (xy = F_x r_y, xz = F_x r_z, yz = F_y r_z),
+// for a force f acting at r from the reference point.  These are the
+// components that pair with the box's upper-triangular velocity gradient G:
+// sum_k G_k w_k = f . (G r), the drag's power at the flow's velocity there.
+inline void drag_virial(const Vec3 &f, const Vec3 &r, double w[6])
+{
+  w[0] = f.x * r.x;
+  w[1] = f.y * r.y;
+  w[2] = f.z * r.z;
+  w[3] = f.x * r.y;
+  w[4] = f.x * r.z;
+  w[5] = f.y * r.z;
+}
+
 }    // namespace LubContact
 
 #endif

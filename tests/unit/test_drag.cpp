@@ -210,3 +210,32 @@ TEST(StokesDrag, ExplicitDecayIsStableBelowTheCriticalTimestep)
   EXPECT_LT(final_speed(0.98 * dt_c), 1e-2);
   EXPECT_GT(final_speed(1.02 * dt_c), 1e2);
 }
+
+// The drag's virial in LAMMPS's Voigt order (xy = F_x r_y, xz = F_x r_z,
+// yz = F_y r_z) contracted with the box's velocity gradient, component by
+// component in the same order, is the power of the force at the flow's
+// velocity G r: f . (G r), for a general upper-triangular gradient.
+TEST(DragVirial, PairsWithTheBoxGradientToThePower)
+{
+  const double h[6] = {5.0, 7.0, 6.0, -1.2, 0.8, 2.5};
+  const double h_rate[6] = {0.01, -0.02, 0.03, 0.4, -0.25, 0.7};
+  double h_inv[6];
+  box_inverse(h, h_inv);
+  const ImposedFlow flow = box_flow(h_inv, h_rate, ORIGIN, AT_REST);
+  const Vec3 f{0.3, -1.7, 0.9}, r{-2.0, 1.5, 3.25};
+  double w[6];
+  drag_virial(f, r, w);
+  // the gradient in the virial's order: xx yy zz xy xz yz
+  const double g[6] = {gradient(flow, 0, 0), gradient(flow, 1, 1), gradient(flow, 2, 2),
+                       gradient(flow, 0, 1), gradient(flow, 0, 2), gradient(flow, 1, 2)};
+  double contracted = 0.0;
+  for (int k = 0; k < 6; k++) contracted += g[k] * w[k];
+  EXPECT_NEAR(contracted, dot(f, flow_velocity(flow, r)), 1e-14);
+  // and each component is one product of a force and a position component
+  EXPECT_EQ(w[0], f.x * r.x);
+  EXPECT_EQ(w[1], f.y * r.y);
+  EXPECT_EQ(w[2], f.z * r.z);
+  EXPECT_EQ(w[3], f.x * r.y);
+  EXPECT_EQ(w[4], f.x * r.z);
+  EXPECT_EQ(w[5], f.y * r.z);
+}

@@ -9,9 +9,13 @@ Each setting (default: the quick scale's N 400, gdot 0.003, dt 0.001) runs
 its realisations into DIR/N<N>_gdot<gdot>_dt<dt>/drag<0|1>/. DIR/drag_check.md
 gives, per setting, the mean and standard error over realisations of the
 steady relative viscosity (pair shear stress / (eta_f gdot), second half of
-the pre-shear), the steady contact share, the sigma^l plateau after reversal
+the pre-shear) and beside it the same with the drag's own stress (column
+s_d of in.reversal: -W_xy/V of the drag's virial, which the deck tallies
+with fix_modify virial yes), the drag's stress over the pair stress, the
+steady contact share, the sigma^l plateau after reversal
 (mean of sigma^l / steady sigma^l over strains 3e-4 to 1e-2) and the minimum
-of sigma / steady sigma after reversal, with and without the drag, and their
+of sigma / steady sigma after reversal (also with sigma^d added), with and
+without the drag, and their
 differences; DIR/drag_check.png overlays the transients after reversal
 (lubcontact.compare's panels, mean ± standard error).
 """
@@ -22,7 +26,7 @@ import sys
 
 import numpy as np
 
-from . import reversal
+from . import analysis, reversal
 from .reversal.measure import estimate, measurements
 from .reversal.protocol import stokes_number
 from . import compare as ensembles
@@ -33,26 +37,38 @@ def setting_key(N, rate, dt):
 
 
 def realisation_summary(table, rate):
-    """The compared quantities of one realisation (measure.measurements())."""
+    """The compared quantities of one realisation (measure.measurements()); those with
+    the drag's stress are nan for tables without its column s_d (older runs)."""
     m = measurements(table, rate=rate)
-    return dict(eta_r=m["eta_r"], contact_share=m["contact_share"],
-                plateau=m["s_l_plateau_ratio"], sigma_min=m["s_min_share"],
-                sigma_min_strain=m["s_min_strain"])
+    out = dict(eta_r=m["eta_r"], eta_r_with_drag=m.get("eta_r_with_drag", float("nan")),
+               s_d_share=m.get("s_d_share", float("nan")), contact_share=m["contact_share"],
+               plateau=m["s_l_plateau_ratio"], sigma_min=m["s_min_share"],
+               sigma_min_strain=m["s_min_strain"], sigma_min_with_drag=float("nan"))
+    if "s_d" in table:
+        total = dict(table, s=table["s"] + table["s_d"])
+        rev = analysis.reversed_phase(total)
+        _, lowest = analysis.minimum(rev["strain"], rev["s"], lo=1e-3)
+        out["sigma_min_with_drag"] = lowest / analysis.steady_mean(total, "s")
+    return out
 
 
-QUANTITIES = [("eta_r", "steady relative viscosity sigma/(eta_f gdot)"),
+QUANTITIES = [("eta_r", "steady relative viscosity, pair stress: sigma/(eta_f gdot)"),
+              ("eta_r_with_drag", "steady relative viscosity with the drag's stress: "
+               "(sigma + sigma^d)/(eta_f gdot)"),
+              ("s_d_share", "steady drag stress over pair stress sigma^d/sigma"),
               ("contact_share", "steady contact share sigma^c/sigma"),
               ("plateau", "sigma^l/steady, mean over strain 3e-4..1e-2 after reversal"),
               ("sigma_min", "minimum of sigma/steady after reversal"),
-              ("sigma_min_strain", "strain of that minimum")]
+              ("sigma_min_strain", "strain of that minimum"),
+              ("sigma_min_with_drag", "minimum of (sigma + sigma^d)/steady after reversal")]
 
 
 def compare(without, with_drag):
     """{quantity: (mean0, se0, mean1, se1, difference, its se)} over realisations."""
     out = {}
     for q, _ in QUANTITIES:
-        m0, e0, _, _ = estimate([s[q] for s in without])
-        m1, e1, _, _ = estimate([s[q] for s in with_drag])
+        m0, e0, _, _ = estimate([s.get(q, float("nan")) for s in without])
+        m1, e1, _, _ = estimate([s.get(q, float("nan")) for s in with_drag])
         out[q] = (m0, e0, m1, e1, m1 - m0, float(np.hypot(e0, e1)))
     return out
 
@@ -62,8 +78,10 @@ def report_lines(key, n, comparison):
              "| quantity | no drag | with drag | difference | relative |", "|---|---|---|---|---|"]
     for q, label in QUANTITIES:
         m0, e0, m1, e1, d, ed = comparison[q]
+        relative = (f"{100 * d / m0:+.1f} ± {100 * ed / abs(m0):.1f} %" if m0 != 0
+                    else "-")    # the drag's stress is 0 without the drag
         lines.append(f"| {label} | {m0:.4g} ± {e0:.2g} | {m1:.4g} ± {e1:.2g} | "
-                     f"{d:+.3g} ± {ed:.2g} | {100 * d / m0:+.1f} ± {100 * ed / abs(m0):.1f} % |")
+                     f"{d:+.3g} ± {ed:.2g} | {relative} |")
     return lines + [""]
 
 

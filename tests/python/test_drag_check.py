@@ -35,6 +35,24 @@ def test_realisation_summary_reads_the_compared_quantities():
     assert summary["plateau"] == pytest.approx(2.5)
     assert summary["sigma_min"] == pytest.approx(0.3, abs=0.01)
     assert summary["sigma_min_strain"] == pytest.approx(0.2, rel=0.2)
+    # a table without the drag's stress (an older deck's) has none of its numbers
+    assert np.isnan(summary["eta_r_with_drag"]) and np.isnan(summary["sigma_min_with_drag"])
+
+
+def test_the_drag_stress_is_added_to_the_pair_stress():
+    rate, S = 0.003, 3.0 * ETA_F * 0.003
+    table = synthetic(S, 2.5, 0.3)
+    table["s_d"] = np.where(table["phase"] == 2, 0.0, 0.1 * S)
+    summary = drag_check.realisation_summary(table, rate)
+    assert summary["eta_r"] == pytest.approx(3.0)
+    assert summary["eta_r_with_drag"] == pytest.approx(3.3)
+    assert summary["s_d_share"] == pytest.approx(0.1)
+    assert summary["sigma_min_with_drag"] == pytest.approx(0.4 / 1.1, abs=0.01)
+    # without the drag its stress is 0: no relative change to divide by
+    without = [dict(summary, s_d_share=0.0) for _ in range(2)]
+    lines = drag_check.report_lines("case", 2, drag_check.compare(without, [summary] * 2))
+    row = next(line for line in lines if line.startswith("| steady drag stress"))
+    assert row.endswith("| - |") and "+0.1 ± 0" in row
 
 
 def test_compare_gives_means_standard_errors_and_differences():

@@ -6,12 +6,16 @@ pressure and compute stress/atom take it up (docs/physics.rst, "The drag's
 stress")."""
 
 import math
+import os
+import subprocess
 
 import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
 
-from conftest import coeff_line, lammps_version, new_lammps, per_atom, run_deck
+from conftest import (EXAMPLES, coeff_line, lammps_version, launcher, new_lammps, per_atom,
+                      run_deck, subprocess_env)
+from lubcontact import analysis
 
 ETA = 0.1
 # tilt rates of fix deform: the flow's gradient has every upper-triangular
@@ -241,3 +245,28 @@ def fix_modify_error(tmp_path, line):
 def test_fix_modify_errors_are_lammps_own(tmp_path, line, old, new):
     expected = old if lammps_version() <= 20210929 else new
     assert expected in fix_modify_error(tmp_path, line)
+
+
+# ---- in.reversal's column s_d ----------------------------------------------
+
+
+def tiny_reversal(tmp_path, name, *words):
+    out = tmp_path / f"{name}.dat"
+    args = [launcher(), "-in", "in.reversal", "-log", str(tmp_path / f"log.{name}"),
+            "-screen", "none", "-var", "N", "100", "-var", "pre_strain", "0.03",
+            "-var", "rest_strain", "0.01", "-var", "post_strain", "0.12", "-var", "npoints", "3",
+            "-var", "per_decade", "2", "-var", "gdot", "0.01", "-var", "out", str(out),
+            "-var", "pdf_prefix", str(tmp_path / f"pdf_{name}")] + list(words)
+    subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(), check=True)
+    return analysis.read_table(str(out))
+
+
+def test_reversal_deck_writes_the_drag_stress_beside_the_pair_stress(tmp_path):
+    without = tiny_reversal(tmp_path, "without")
+    assert np.all(without["s_d"] == 0.0)
+    drag = tiny_reversal(tmp_path, "drag", "-var", "drag_scale", "1")
+    assert np.all(np.isfinite(drag["s_d"]))
+    sheared = drag["phase"] != 2
+    assert np.all(drag["s_d"][sheared] != 0.0)
+    # a small part beside the pair stress, which stays the pair style's
+    assert np.all(np.abs(drag["s_d"][sheared]) < 0.2 * np.abs(drag["s"][sheared]))

@@ -867,9 +867,10 @@ def test_stock_model_writes_the_columns_it_can_measure(tmp_path):
     assert list(table) == list(reference)
     np.testing.assert_array_equal(table["strain"], reference["strain"])
     measured = {"phase", "strain", "s", "s_l", "s_c", "s_r", "P", "P_l", "P_c", "P_r", "Zc",
-                "rate", "spin"}
+                "rate", "spin", "s_d"}
     for name, column in table.items():
         assert np.all(np.isfinite(column) if name in measured else np.isnan(column)), name
+    assert np.all(table["s_d"] == 0.0)    # no drag
     # the parts add up to the total, and the steady shear stress has our sign and size
     np.testing.assert_allclose(table["s_l"] + table["s_c"], table["s"], rtol=1e-4, atol=1e-9)
     np.testing.assert_allclose(table["P_l"] + table["P_c"], table["P"], rtol=1e-4, atol=1e-9)

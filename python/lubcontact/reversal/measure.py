@@ -34,8 +34,10 @@ def ratio(a, b):
 def measurements(table, settings=None, rate=None):
     """The numbers of one realisation's table (or of an ensemble mean): steady means
     over the second half of the pre-shear, the end of the rest, and the transient after
-    reversal; with the shear rate, eta_r = sigma_bar / (eta_f gdot).  settings: unused,
-    kept for the callers that pass the scale's."""
+    reversal; with the shear rate, eta_r = sigma_bar / (eta_f gdot) (sigma: the pair
+    stress) and, when the table has the drag's stress s_d, eta_r_with_drag =
+    (sigma_bar + sigma^d_bar) / (eta_f gdot).  settings: unused, kept for the callers
+    that pass the scale's."""
     steady = lambda column: analysis.steady_mean(table, column)  # noqa: E731
     s_bar = steady("s")
     p_bar = steady("P")
@@ -77,8 +79,13 @@ def measurements(table, settings=None, rate=None):
         m["spin_at_1e-2"] = analysis.value_at(strain, rev["spin"], 1e-2)
     if "Zc_P" in table:
         m["Zc_P_steady"] = steady("Zc_P")
+    if "s_d" in table:    # the drag's own stress (0 without the drag)
+        m["s_d_steady"] = steady("s_d")
+        m["s_d_share"] = steady("s_d") / s_bar
     if rate:
         m["eta_r"] = s_bar / (ETA_F * rate)
+        if "s_d" in table:
+            m["eta_r_with_drag"] = (s_bar + m["s_d_steady"]) / (ETA_F * rate)
     return m
 
 

@@ -270,3 +270,22 @@ def test_reversal_deck_writes_the_drag_stress_beside_the_pair_stress(tmp_path):
     assert np.all(drag["s_d"][sheared] != 0.0)
     # a small part beside the pair stress, which stays the pair style's
     assert np.all(np.abs(drag["s_d"][sheared]) < 0.2 * np.abs(drag["s"][sheared]))
+
+
+@pytest.mark.ranks
+def test_same_virial_on_1_and_2_ranks(tmp_path):
+    """Global and summed per-atom virial of the drag (with pair lubcontact)
+    on one rank and on two, each rank tallying its own atoms."""
+    printed = ("print 'virial " + " ".join(f"$(c_p[{k}]:%.17g)" for k in range(1, 7)) + " "
+               + " ".join(f"$(c_ssum[{k}]:%.17g)" for k in range(1, 7)) + "'")
+    cmds = spheres_in_a_sheared_box(pair=True) + ["fix nve all nve/sphere", "run 20", printed]
+    values = []
+    for nprocs in (1, 2):
+        workdir = tmp_path / f"np{nprocs}"
+        workdir.mkdir()
+        rc, screen, _ = run_deck(cmds, workdir, nprocs=nprocs, timeout=120)
+        assert rc == 0, screen[-1500:]
+        line = next(s for s in screen.splitlines() if s.startswith("virial "))
+        values.append(np.array([float(w) for w in line.split()[1:]]))
+    np.testing.assert_allclose(values[1], values[0], rtol=1e-9, atol=1e-12 * np.abs(values[0]).max())
+    assert np.abs(values[0][:6]).max() > 0.0

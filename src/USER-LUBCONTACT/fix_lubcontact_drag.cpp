@@ -226,6 +226,7 @@ void FixLubContactDrag::post_force(int vflag)
       ? LubContact::streaming_flow(domain->h_inv, domain->h_rate, domain->boxlo, domain->h_ratelo)
       : LubContact::box_flow(domain->h_inv, domain->h_rate, centre, Vec3{0.0, 0.0, 0.0});
   const Vec3 spin = LubContact::flow_spin(flow);
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
@@ -244,11 +245,15 @@ void FixLubContactDrag::post_force(int vflag)
     LubContact::store3(torque[i], Vec3::load(torque[i]) + d.torque);
     LubContact::store3(drag[i], d.force);
     LubContact::store3(drag[i] + 3, d.torque);
-    // the moment of the drag about the box centre, at the position the flow
-    // was taken at, whatever the origin (docs/physics.rst, "The drag's stress")
+    // the moment of the drag about the box centre, whatever the origin, at
+    // the atom's image inside the box (LAMMPS re-wraps atoms only when it
+    // re-neighbours; the force is the same for every image): docs/physics.rst,
+    // "The drag's stress"
     if (evflag) {
       double w[6];
-      LubContact::drag_virial(d.force, Vec3::load(x[i]) - centre, w);
+      LubContact::drag_virial(
+          d.force, LubContact::image_in_cell(h, domain->h_inv, periodic, Vec3::load(x[i]) - centre),
+          w);
       v_tally(i, w);
     }
   }

@@ -17,6 +17,8 @@
 
 #include "lubcontact_kernels.h"
 
+#include <cmath>
+
 namespace LubContact {
 
 struct ImposedFlow {
@@ -68,6 +70,22 @@ inline ImposedFlow streaming_flow(const double h_inv[6], const double h_rate[6],
                                   const double boxlo[3], const double h_ratelo[3])
 {
   return box_flow(h_inv, h_rate, Vec3::load(boxlo), Vec3::load(h_ratelo));
+}
+
+// The image of a point r (taken from the box centre) inside the periodic
+// cell about that centre: r minus the whole box vectors, along the periodic
+// directions, that bring its fractional coordinates H^-1 r into [-1/2, 1/2].
+// A point already inside is returned as it is.
+inline Vec3 image_in_cell(const double h[6], const double h_inv[6], const int periodic[3],
+                          const Vec3 &r)
+{
+  const double lamda[3] = {h_inv[0] * r.x + h_inv[5] * r.y + h_inv[4] * r.z,
+                           h_inv[1] * r.y + h_inv[3] * r.z, h_inv[2] * r.z};
+  double n[3];
+  for (int k = 0; k < 3; k++) n[k] = periodic[k] ? std::round(lamda[k]) : 0.0;
+  if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) return r;
+  return {r.x - (h[0] * n[0] + h[5] * n[1] + h[4] * n[2]), r.y - (h[1] * n[1] + h[3] * n[2]),
+          r.z - h[2] * n[2]};
 }
 
 }    // namespace LubContact

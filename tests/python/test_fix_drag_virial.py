@@ -28,7 +28,7 @@ BOX_LO = np.array([-1.0, 2.0, 0.0])
 BOX_H = np.array([[10.0, 1.5, -1.0], [0.0, 8.0, 0.5], [0.0, 0.0, 9.0]])    # xy 1.5 xz -1 yz 0.5
 
 
-def spheres_in_a_sheared_box(n=16, seed=7, fix="eta 0.1", virial="yes", pair=False):
+def spheres_in_a_sheared_box(n=16, seed=7, fix="eta 0.1", virial="yes", pair=False, vscale=1.0):
     """n <= 16 spheres with random velocities in a triclinic box that fix
     deform tilts, in pairs 0.02 apart (within pair lubcontact's range), the
     pairs at jittered places of a 2 x 2 x 2 lattice (so that they do not
@@ -51,7 +51,7 @@ def spheres_in_a_sheared_box(n=16, seed=7, fix="eta 0.1", virial="yes", pair=Fal
         else:
             unit = rng.normal(size=3)
             x = x + (0.5 * (d + d_first) + 0.02) * unit / np.linalg.norm(unit)
-        v, w = rng.normal(size=3), rng.normal(size=3)
+        v, w = vscale * rng.normal(size=3), rng.normal(size=3)
         cmds += [f"create_atoms 1 single {x[0]!r} {x[1]!r} {x[2]!r} units box",
                  f"set atom {i + 1} diameter {d!r} density 1.0",
                  f"set atom {i + 1} vx {v[0]!r} vy {v[1]!r} vz {v[2]!r}",
@@ -132,6 +132,34 @@ def test_global_and_per_atom_virial_is_the_moment_about_the_box_centre(origin):
     g = np.array([G[a, b] for a, b in VOIGT])
     r = per_atom(lmp, "x") - (lo + 0.5 * H.sum(axis=1))
     assert g @ W == pytest.approx(np.sum(F * (r @ G.T)), rel=1e-10)
+    lmp.close()
+
+
+def test_atoms_not_yet_wrapped_count_at_their_image_in_the_box():
+    """Between re-neighbourings LAMMPS leaves atoms that crossed a boundary
+    outside the box; their term of the virial is that of their image inside
+    (whole box vectors off), not of where LAMMPS holds them."""
+    lmp = new_lammps()
+    lmp.commands_list(spheres_in_a_sheared_box(vscale=20.0) + [
+        "fix nve all nve/sphere", "neighbor 3.0 bin", "neigh_modify every 1000 delay 0 check no"])
+    lmp.command("run 500")
+    H_now, lo = box_of(lmp)
+    Hdot = np.zeros((3, 3))
+    Hdot[0, 1], Hdot[0, 2], Hdot[1, 2] = 0.3 * H_now[1, 1], -0.2 * H_now[2, 2], 0.15 * H_now[2, 2]
+    H = H_now - 0.001 * Hdot    # the box of the last force pass (fix deform moved it after)
+    drag, stress_atom = fix_drag(lmp)
+    r = per_atom(lmp, "x") - (lo + 0.5 * H.sum(axis=1))
+    shift = np.round(r @ np.linalg.inv(H).T)
+    assert np.count_nonzero(np.any(shift != 0, axis=1)) >= 3    # some atoms are outside
+    inside = r - shift @ H.T
+    moment = lambda rr: np.array([drag[:, a] * rr[:, b] for a, b in VOIGT]).T  # noqa: E731
+    W = moment(inside).sum(axis=0)
+    lazy = moment(r).sum(axis=0)
+    assert np.abs(W - lazy).max() > 1e-3 * np.abs(W).max()    # the two differ
+    np.testing.assert_allclose(pressure(lmp) * np.linalg.det(H), W, rtol=1e-9,
+                               atol=1e-11 * np.abs(W).max())
+    np.testing.assert_allclose(stress_atom, -moment(inside), rtol=1e-9,
+                               atol=1e-11 * np.abs(W).max())
     lmp.close()
 
 

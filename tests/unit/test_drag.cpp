@@ -239,3 +239,32 @@ TEST(DragVirial, PairsWithTheBoxGradientToThePower)
   EXPECT_EQ(w[4], f.x * r.z);
   EXPECT_EQ(w[5], f.y * r.z);
 }
+
+// A point outside the periodic cell about the centre comes back by whole box
+// vectors, into fractional coordinates [-1/2, 1/2]; a point inside is kept
+// bit for bit; a non-periodic direction is never shifted.
+TEST(ImageInCell, WrapsByWholeBoxVectorsIntoTheCellAboutTheCentre)
+{
+  const double h[6] = {5.0, 7.0, 6.0, -1.2, 0.8, 2.5};
+  double h_inv[6];
+  box_inverse(h, h_inv);
+  const int periodic[3] = {1, 1, 1};
+  const Vec3 inside{1.3, -2.9, 2.4};
+  const Vec3 kept = image_in_cell(h, h_inv, periodic, inside);
+  EXPECT_EQ(kept.x, inside.x);
+  EXPECT_EQ(kept.y, inside.y);
+  EXPECT_EQ(kept.z, inside.z);
+  // inside + a - 2 b + c, with the box vectors a, b, c (columns of H)
+  const Vec3 a{h[0], 0.0, 0.0}, b{h[5], h[1], 0.0}, c{h[4], h[3], h[2]};
+  const Vec3 outside = inside + a - 2.0 * b + c;
+  const Vec3 back = image_in_cell(h, h_inv, periodic, outside);
+  EXPECT_NEAR(back.x, inside.x, 1e-13);
+  EXPECT_NEAR(back.y, inside.y, 1e-13);
+  EXPECT_NEAR(back.z, inside.z, 1e-13);
+  // without periodicity along z, the shift along c stays
+  const int open_z[3] = {1, 1, 0};
+  const Vec3 along_c = image_in_cell(h, h_inv, open_z, inside + c);
+  EXPECT_NEAR(along_c.x, inside.x + c.x, 1e-13);
+  EXPECT_NEAR(along_c.y, inside.y + c.y, 1e-13);
+  EXPECT_NEAR(along_c.z, inside.z + c.z, 1e-13);
+}

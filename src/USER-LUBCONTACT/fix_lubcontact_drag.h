@@ -3,8 +3,10 @@
 
    Stokes drag of each sphere against the affine flow imposed by the
    deforming box (fix deform ... remap v): F = -6 pi eta a (v - u(x)),
-   T = -8 pi eta a^3 (w - Omega).  The physics is lubcontact_drag.h; this
-   class reads the box, the atoms and the settings.  See
+   T = -8 pi eta a^3 (w - Omega).  Under fix_modify virial yes it tallies
+   the drag's virial, the moment of the forces about the box centre at each
+   atom's image in the box.  The physics is lubcontact_drag.h; this class
+   reads the box, the atoms and the settings.  See
    docs/fix_lubcontact_drag.rst.
 ------------------------------------------------------------------------- */
 

@@ -2,6 +2,7 @@
 
     /usr/bin/python3 bench/stress_flow_curve.py [--sets rep_1e-7 rep_1e-6] [--rates 0.003 0.01 0.03 0.1]
         [--seeds 1 2 3 4] [--develop 1.0] [--average 0.3] [--late-rate] [--jobs 2]
+        [--from-runs RUNS_CSV] [--out PREFIX]
 
 For each parameter set (potentials/ness_sun.lubcontact) and rate: a packing
 of in.packing (N 400, phi 0.54, each seed a realisation) is sheared at the
@@ -11,10 +12,16 @@ eta_r = sigma_r / gdot.  Then fix lubcontact/shear_stress holds sigma_r
 same number of steps: gdot_s, eta_s = sigma_r / gdot_s (and the held stress,
 to show it is sigma_r).  The repulsion k_rep is a force that does not scale
 with the rate, so eta depends on sigma; without it (set base) eta would not.
-Per set and rate, the mean and standard error over the realisations
-(lubcontact.analysis.standard_error) to bench/results/stress_flow_curve.csv,
-each realisation's row to stress_flow_curve_runs.csv, the chart (both
-controls, mean +- standard error) to stress_flow_curve.png.  The two
+Per set and rate, over the realisations: eta_r = mean(sigma_r) / gdot with
+its standard error (lubcontact.analysis.standard_error), and the stress
+control's as ratios of means, eta_s = mean(sigma_r) / mean(gdot_s) and
+eta_s / eta_r = gdot / mean(gdot_s), with jackknife standard errors (the
+mean of the realisations' ratios, kept as the column _mean_of_ratios, is
+biased upwards by about var(gdot_s) / mean(gdot_s)^2: bench/NOTES.md,
+2026-12-22), to bench/results/stress_flow_curve.csv, each realisation's row
+to stress_flow_curve_runs.csv, the chart (both controls, estimate +-
+standard error) to stress_flow_curve.png; --from-runs redoes these from a
+_runs.csv without running anything.  The two
 averaging windows are at different strains: the rate control's from develop
 to develop + average after the start from rest, the stress control's from
 2 develop + average on (strain_w_s, the strain over it, is in the runs'
@@ -32,6 +39,8 @@ import os
 import re
 import subprocess
 import sys
+
+import numpy as np
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "python"))
@@ -101,25 +110,67 @@ def run_deck(set_name, gdot, seed, args, tail, suffix, parse=True):
                 strain_w_r=args.average, strain_w_s=ws)
 
 
+def jackknife_se(values, estimator):
+    """Jackknife standard error of estimator(values) over the realisations (rows)."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    if n < 2:
+        return 0.0
+    loo = np.array([estimator(np.delete(values, i, axis=0)) for i in range(n)])
+    return float(np.sqrt((n - 1) / n * np.sum((loo - loo.mean()) ** 2)))
+
+
 def summarise(runs):
-    """Per (set, rate): mean and standard error over the realisations."""
+    """Per (set, rate), over the realisations: eta_r = mean(sigma_r) / gdot, and the
+    stress control's as a ratio of means, eta_s = mean(sigma_r) / mean(gdot_s) and
+    eta_s / eta_r = gdot / mean(gdot_s), standard errors by the jackknife.  The mean of
+    the realisations' ratios gdot / gdot_s (the column _mean_of_ratios, this script's
+    estimator before 2026-12-22) is biased upwards by about var(gdot_s) / mean(gdot_s)^2
+    (Jensen)."""
     groups = collections.defaultdict(list)
     for r in runs:
         groups[(r["set"], r["gdot_r"])].append(r)
     rows = []
     for (set_name, gdot), sel in sorted(groups.items()):
         row = dict(set=set_name, gdot_r=gdot, n=len(sel))
-        keys = ["sigma_r", "eta_r", "eta_s", "eta_s_over_eta_r"]
+        sr = np.array([r["sigma_r"] for r in sel])
+        gs = np.array([r["gdot_s"] for r in sel])
+        row["sigma_r"], row["sigma_r_se"] = float(np.mean(sr)), float(standard_error(sr))
+        row["eta_r"], row["eta_r_se"] = row["sigma_r"] / gdot, row["sigma_r_se"] / gdot
+        pair = np.column_stack([sr, gs])
+        row["eta_s"] = float(np.mean(sr) / np.mean(gs))
+        row["eta_s_se"] = jackknife_se(pair, lambda v: np.mean(v[:, 0]) / np.mean(v[:, 1]))
+        row["eta_s_over_eta_r"] = float(gdot / np.mean(gs))
+        row["eta_s_over_eta_r_se"] = jackknife_se(gs, lambda v: gdot / np.mean(v))
+        ratios = gdot / gs
+        row["eta_s_over_eta_r_mean_of_ratios"] = float(np.mean(ratios))
+        row["eta_s_over_eta_r_mean_of_ratios_se"] = float(standard_error(ratios))
         if "eta_r_late" in sel[0]:
-            keys += ["eta_r_late", "eta_r_late_over_eta_r"]
-        for key in keys:
-            values = [r[key] for r in sel]
-            row[key] = sum(values) / len(values)
-            row[key + "_se"] = float(standard_error(values))
+            late = np.array([r["eta_r_late"] for r in sel])
+            row["eta_r_late"], row["eta_r_late_se"] = float(np.mean(late)), float(standard_error(late))
+            both = np.column_stack([late, sr])
+            row["eta_r_late_over_eta_r"] = float(np.mean(late) * gdot / np.mean(sr))
+            row["eta_r_late_over_eta_r_se"] = jackknife_se(
+                both, lambda v: np.mean(v[:, 0]) * gdot / np.mean(v[:, 1]))
+            three = np.column_stack([sr, gs, late])
+            row["eta_s_over_eta_r_late"] = float(np.mean(sr) / np.mean(gs) / np.mean(late))
+            row["eta_s_over_eta_r_late_se"] = jackknife_se(
+                three, lambda v: np.mean(v[:, 0]) / np.mean(v[:, 1]) / np.mean(v[:, 2]))
         row["eta_diff_over_se"] = ((row["eta_s"] - row["eta_r"])
                                    / max((row["eta_s_se"] ** 2 + row["eta_r_se"] ** 2) ** 0.5, 1e-300))
         row["sigma_s_rel_dev_max"] = max(abs(r["sigma_s"] / r["sigma_r"] - 1) for r in sel)
         rows.append(row)
+    return rows
+
+
+def read_runs(path):
+    """The rows of a _runs.csv file this script wrote, numbers as numbers."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k, v in r.items():
+            if k != "set":
+                r[k] = int(v) if k == "seed" else float(v)
     return rows
 
 
@@ -144,17 +195,27 @@ def main(argv=None):
                         help="also continue rate control over as many steps as the stress "
                              "control's two phases: eta_r_late, the rate-controlled viscosity "
                              "at the stress control's averaging window")
+    parser.add_argument("--from-runs", metavar="RUNS_CSV",
+                        help="run nothing: summarise and chart the realisations of a _runs.csv "
+                             "this script wrote (to --out; give the runs' --develop and --average "
+                             "for the chart's title)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--workdir", default="/tmp/stress-flow")
     parser.add_argument("--out", default=os.path.join(REPO, "bench", "results", "stress_flow_curve"))
     args = parser.parse_args(argv)
-    os.makedirs(args.workdir, exist_ok=True)
-    tasks = sorted(((s, g, seed) for s in args.sets for g in args.rates for seed in args.seeds),
-                   key=lambda t: t[1])
-    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        runs = list(pool.map(lambda t: run_case(*t, args), tasks))
-    runs.sort(key=lambda r: (r["set"], r["gdot_r"], r["seed"]))
-    write_rows(args.out + "_runs.csv", runs)
+    if args.from_runs:
+        runs = read_runs(args.from_runs)
+        args.sets = sorted({r["set"] for r in runs}, key=lambda s: args.sets.index(s)
+                           if s in args.sets else len(args.sets))
+        args.seeds = sorted({r["seed"] for r in runs})
+    else:
+        os.makedirs(args.workdir, exist_ok=True)
+        tasks = sorted(((s, g, seed) for s in args.sets for g in args.rates for seed in args.seeds),
+                       key=lambda t: t[1])
+        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+            runs = list(pool.map(lambda t: run_case(*t, args), tasks))
+        runs.sort(key=lambda r: (r["set"], r["gdot_r"], r["seed"]))
+        write_rows(args.out + "_runs.csv", runs)
     rows = summarise(runs)
     write_rows(args.out + ".csv", rows)
     for r in rows:

@@ -135,3 +135,43 @@ def test_accuracy_metrics_are_the_drivers_measurement():
     assert m["plateau_l"] == pytest.approx(0.25)           # 2.5 x a tenth over 3e-4..1e-2
     assert m["min_s"] == pytest.approx(0.3, abs=0.01)
     assert m["min_s_strain"] == pytest.approx(0.2, rel=0.2)
+
+
+def flow_run(set_name, gdot, seed, sigma_r, gdot_s, late=None):
+    row = dict(set=set_name, gdot_r=gdot, seed=seed, sigma_r=sigma_r, eta_r=sigma_r / gdot,
+               gdot_s=gdot_s, sigma_s=sigma_r, eta_s=sigma_r / gdot_s,
+               eta_s_over_eta_r=gdot / gdot_s, strain_w_r=0.3, strain_w_s=0.3 * gdot_s / gdot)
+    if late is not None:
+        row["eta_r_late"] = late
+    return row
+
+
+def test_stress_flow_curve_takes_the_ratio_of_the_means():
+    import stress_flow_curve
+    gdot = 0.01
+    sigma = [0.03, 0.02, 0.04]
+    rates = [0.012, 0.006, 0.009]
+    late = [3.0, 2.0, 4.5]
+    runs = [flow_run("rep", gdot, k + 1, s, g, e) for k, (s, g, e) in enumerate(zip(sigma, rates, late))]
+    row = stress_flow_curve.summarise(runs)[0]
+    mean_rate = sum(rates) / 3
+    assert row["eta_r"] == pytest.approx(sum(sigma) / 3 / gdot)
+    assert row["eta_s"] == pytest.approx(sum(sigma) / 3 / mean_rate)
+    assert row["eta_s_over_eta_r"] == pytest.approx(gdot / mean_rate)
+    # the old estimator, kept for comparison: larger (Jensen), here 1.2037 against 1.1111
+    assert row["eta_s_over_eta_r_mean_of_ratios"] == pytest.approx(sum(gdot / g for g in rates) / 3)
+    assert row["eta_s_over_eta_r_mean_of_ratios"] > row["eta_s_over_eta_r"]
+    # jackknife: the leave-one-out estimates gdot / mean of the other two rates
+    loo = [gdot / ((sum(rates) - g) / 2) for g in rates]
+    m = sum(loo) / 3
+    assert row["eta_s_over_eta_r_se"] == pytest.approx(math.sqrt(2 / 3 * sum((v - m) ** 2 for v in loo)))
+    assert row["eta_s_over_eta_r_late"] == pytest.approx(sum(sigma) / sum(rates) / (sum(late) / 3))
+    assert row["eta_r_late_over_eta_r"] == pytest.approx(sum(late) / 3 / (sum(sigma) / 3 / gdot))
+
+
+def test_the_jackknife_of_a_mean_is_its_standard_error():
+    import numpy as np
+    import stress_flow_curve
+    values = np.array([1.0, 2.5, 0.5, 4.0])
+    se = np.std(values, ddof=1) / 2
+    assert stress_flow_curve.jackknife_se(values, np.mean) == pytest.approx(se)

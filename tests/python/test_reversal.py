@@ -759,13 +759,14 @@ def test_relative_out_is_taken_from_where_the_driver_was_started(tmp_path, monke
     assert seen["out"] == os.path.join(str(tmp_path), "results", "here")
 
 
-def tiny_reversal(tmp_path, name, *words, check=True):
+def tiny_reversal(tmp_path, name, *words, check=True, post_strain="0.12"):
     """in.reversal on 100 spheres with a short protocol (gdot dt 1e-5: 10000 steps to
-    strain 0.1 after reversal); returns (output file, log file, completed process)."""
+    strain 0.1 after reversal); returns (output file, log file, completed process).
+    (A -var in words does not replace one of these: the first definition holds.)"""
     out, log = tmp_path / f"{name}.dat", tmp_path / f"log.{name}"
     args = [launcher(), "-in", "in.reversal", "-log", str(log), "-screen", "none",
             "-var", "N", "100", "-var", "pre_strain", "0.03", "-var", "rest_strain", "0.01",
-            "-var", "post_strain", "0.12", "-var", "npoints", "3", "-var", "per_decade", "3",
+            "-var", "post_strain", post_strain, "-var", "npoints", "3", "-var", "per_decade", "3",
             "-var", "gdot", "0.01", "-var", "out", str(out),
             "-var", "pdf_prefix", str(tmp_path / f"pdf_{name}")] + list(words)
     done = subprocess.run(args, cwd=os.path.join(EXAMPLES, "reversal"), env=subprocess_env(),
@@ -825,6 +826,27 @@ def test_control_stress_holds_the_pre_shear_stress(tmp_path):
     assert np.all(np.diff(b["strain"][rev]) >= 0) and b["strain"][rev][-1] >= 0.12
     assert np.all(b["rate"][rev] > 0) and not np.all(b["rate"][rev] == 1.0)
     assert "reversal: done" in log.read_text()
+
+
+@pytest.mark.parametrize("post, log_points", [(0.003, 8), (1e-3, 7)])
+def test_control_stress_stops_at_a_post_strain_below_0_1(tmp_path, post, log_points):
+    # per_decade 3: log-spaced points 1e-5 10^(k/3) up to post_strain, then one at
+    # post_strain unless it is one of them (1e-3 is), and none evenly spaced
+    out, log, _ = tiny_reversal(tmp_path, "short", "-var", "control", "stress",
+                                "-var", "stress_pre_strain", "0.03", post_strain=str(post))
+    assert "reversal: done" in log.read_text()
+    t = analysis.read_table(str(out))
+    strain = t["strain"][t["phase"] == 3]
+    targets = [1e-5 * 10 ** (k / 3) for k in range(log_points)]
+    if targets[-1] < post * (1 - 1e-6):
+        targets.append(post)
+    assert len(strain) == len(targets)
+    # each point at the first step past its target (a step is about 1e-5 of strain here)
+    assert np.all(strain >= np.array(targets) * (1 - 1e-9))
+    assert np.all(strain < np.array(targets) + 1e-4)
+    assert np.all(np.diff(strain) > 0)
+    # the _reversed snapshot, at the last point when post_strain is below 1e-2
+    assert (tmp_path / "pdf_short_reversed.dat").exists()
 
 
 def test_control_stress_refuses_what_it_cannot_do(tmp_path):

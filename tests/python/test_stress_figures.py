@@ -210,6 +210,15 @@ def test_upto_reads_runs_cut_short_that_reach_it_and_cuts_the_grid(tmp_path):
     np.testing.assert_allclose(result["stress"][0], rows.mean(axis=0), rtol=1e-8)
 
 
+def test_a_run_that_ends_before_the_grid_is_refused(tmp_path):
+    rate_dir, stress_dir = make_dirs(tmp_path)
+    short = {c: np.array(v) for c, v in stress_table(2, upto=0.01).items()}
+    write_table(os.path.join(stress_dir, "r2.dat"), short)     # finished, but only to 0.01
+    with pytest.raises(SystemExit, match="stress-controlled run of seed 2 ends at strain 0.0107342 after"):
+        stress_figures.compare(rate_dir, stress_dir)
+    assert stress_figures.compare(rate_dir, stress_dir, 0.01)["seeds"] == list(SEEDS)
+
+
 def test_upto_on_finished_runs_drops_the_later_strains(tmp_path):
     rate_dir, stress_dir = make_dirs(tmp_path)
     result = stress_figures.compare(rate_dir, stress_dir, 0.1)

@@ -16,7 +16,9 @@ rate|stress writes).  For each realisation, after reversal:
 
 In the Stokes limit with rate-independent contacts the two are equal at
 every strain.  Both are interpolated (in log strain) onto the rate-controlled
-run's strains, then averaged over the realisations with standard errors;
+run's strains (up to --upto; a run whose points end before the last of them
+is an error naming it and the --upto it reaches), then averaged over the
+realisations with standard errors;
 Z_c, Z_hmin and A_xy likewise.  Writes OUT/stokes_check.csv and
 OUT/stress_control_rate.png (the rate after reversal over its steady value
 against strain, with the rate control's sigma_ss/sigma) and prints a summary.
@@ -87,6 +89,13 @@ def compare(rate_dir, stress_dir, upto=None):
     micro = {c: {"rate": [], "stress": []} for c in MICRO}
     for seed in seeds:
         r, s = rate_runs[seed], stress_runs[seed]
+        for control, t in (("rate", r), ("stress", s)):
+            reached = reversed_curve(t, "s")[0].max()
+            if reached < grid[-1] * 0.999:     # interpolation would hold its last value
+                raise SystemExit(f"stress_figures: the {control}-controlled run of seed {seed} "
+                                 f"ends at strain {reached:g} after reversal, before the "
+                                 f"comparison's last strain {grid[-1]:g}; give --upto {reached:g} "
+                                 f"or less")
         npre = int(np.sum(r["phase"] == 1))    # the rate-controlled points of phase 1
         sigma_ss = steady_stress(r)
         strain, sigma = reversed_curve(r, "s")

@@ -175,3 +175,55 @@ def test_the_jackknife_of_a_mean_is_its_standard_error():
     values = np.array([1.0, 2.5, 0.5, 4.0])
     se = np.std(values, ddof=1) / 2
     assert stress_flow_curve.jackknife_se(values, np.mean) == pytest.approx(se)
+
+
+def series_case(tmp_path, seed, rate_of_row, stress_of_row, sigma_r, rows=300):
+    """Series and logs of bench/stress_flow_series.py's runs for one seed."""
+    import stress_flow_series
+    for control, column in (("stress", rate_of_row), ("rate", stress_of_row)):
+        path = stress_flow_series.series_path(series_args(tmp_path), "rep", 0.1, seed, control)
+        with open(path, "w") as f:
+            f.write("# Time-averaged data for fix ts\n# TimeStep v\n")
+            for k in range(rows):
+                f.write(f"{1000 + k + 1} {column(k)} {sigma_r}\n")
+        with open(path[:-len(".series")] + ".in.log", "w") as f:
+            f.write(f"start: sigma_r {sigma_r}\nTotal wall time: 0:00:01\n")
+
+
+def series_args(tmp_path):
+    import argparse
+    # develop 0.01 and average 0.003 at gdot 0.1, dt 0.001: windows of 30 steps, the
+    # bench's (j = 0) from step 100 after the switch
+    return argparse.Namespace(workdir=str(tmp_path), dt=0.001, develop=0.01, average=0.003,
+                              sets=["rep"], rates=[0.1], seeds=[1, 2], out=str(tmp_path / "out"))
+
+
+def test_stress_flow_series_places_and_weighs_the_windows_as_the_bench(tmp_path):
+    import numpy as np
+    import stress_flow_series
+    # seed 1: rate 0.08 and 0.12 by turns, but 0.2 over the bench's window (steps 100
+    # to 129); seed 2: 0.05 throughout. Rate control's stress 0.3, 0.31 by turns.
+    series_case(tmp_path, 1, lambda k: 0.2 if 100 <= k < 130 else (0.08 if k % 2 else 0.12),
+                lambda k: 0.3 + 0.01 * (k % 2), 0.33)
+    series_case(tmp_path, 2, lambda k: 0.05, lambda k: 0.3, 0.2)
+    args = series_args(tmp_path)
+    w = stress_flow_series.windows(args, "rep", 0.1, 1)
+    stress = {x["j"]: x for x in w if x["control"] == "stress"}
+    assert sorted(stress) == list(range(-3, 6))
+    assert stress[0]["gdot_t"] == pytest.approx(0.2)
+    assert stress[1]["gdot_t"] == pytest.approx(0.1)
+    assert stress[1]["eta"] == pytest.approx(0.33 / 0.1)
+    assert stress[1]["gdot_strain_weighted"] == pytest.approx((0.08 ** 2 + 0.12 ** 2) / 2 / 0.1)
+    assert stress[1]["eta_mean_in_time"] == pytest.approx(0.33 * (1 / 0.08 + 1 / 0.12) / 2)
+    rate = {x["j"]: x for x in w if x["control"] == "rate"}
+    assert rate[0]["eta"] == pytest.approx(0.305 / 0.1)
+    per_seed = {s: stress_flow_series.windows(args, "rep", 0.1, s) for s in (1, 2)}
+    row = stress_flow_series.terms("rep", 0.1, per_seed, args)
+    x = np.array([0.2, 0.05]) / 0.1
+    assert row["bench_mean_of_ratios"] == pytest.approx(np.mean(1 / x))
+    assert row["ratio_of_means"] == pytest.approx(1 / np.mean(x))
+    assert row["jensen_cv2"] == pytest.approx(np.var(x, ddof=1) / np.mean(x) ** 2)
+    # long run: seed 1's windows j = 0..5 have mean rate (0.2 + 5 * 0.1) / 6
+    eta_s = [0.33 / ((0.2 + 5 * 0.1) / 6), 0.2 / 0.05]
+    assert row["eta_s_long"] == pytest.approx(np.mean(eta_s))
+    assert row["long_ratio_of_means"] == pytest.approx(np.mean(eta_s) / np.mean([3.05, 3.0]))

@@ -28,7 +28,11 @@ to develop + average after the start from rest, the stress control's from
 file); while the state still evolves with strain the two differ for that
 reason alone.  A develop of 0.2 is too short for that (the rate-controlled
 viscosity rises by another 10 to 25 % past it, docs/tutorial_reversal.md
-section 9), hence the default 1.0; --late-rate measures the rise.
+section 9), hence the default 1.0; --late-rate measures the rise.  Even
+at 1.0 the rate control's window from rest was above the long-run
+rate-controlled viscosity, so the two viscosities of this script are best
+compared with --late-rate; bench/stress_flow_series.py measures both over
+longer runs (bench/NOTES.md, 2026-12-22, the flow-curve bias).
 """
 
 import argparse

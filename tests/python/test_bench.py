@@ -220,3 +220,94 @@ def test_report_does_not_quote_a_smoke_test(tmp_path, monkeypatch):
     (tmp_path / "mpi.csv").write_text("# bench/mpi.py\n" + "\n".join(lines) + "\n")
     table = "\n".join(report.mpi())
     assert "| 5000 | 4 (oversubscribed: 2 cores) | 300 (290 – 310) |" in table
+
+def flow_run(set_name, gdot, seed, sigma_r, gdot_s, late=None):
+    row = dict(set=set_name, gdot_r=gdot, seed=seed, sigma_r=sigma_r, eta_r=sigma_r / gdot,
+               gdot_s=gdot_s, sigma_s=sigma_r, eta_s=sigma_r / gdot_s,
+               eta_s_over_eta_r=gdot / gdot_s, strain_w_r=0.3, strain_w_s=0.3 * gdot_s / gdot)
+    if late is not None:
+        row["eta_r_late"] = late
+    return row
+
+
+def test_stress_flow_curve_takes_the_ratio_of_the_means():
+    import stress_flow_curve
+    gdot = 0.01
+    sigma = [0.03, 0.02, 0.04]
+    rates = [0.012, 0.006, 0.009]
+    late = [3.0, 2.0, 4.5]
+    runs = [flow_run("rep", gdot, k + 1, s, g, e) for k, (s, g, e) in enumerate(zip(sigma, rates, late))]
+    row = stress_flow_curve.summarise(runs)[0]
+    mean_rate = sum(rates) / 3
+    assert row["eta_r"] == pytest.approx(sum(sigma) / 3 / gdot)
+    assert row["eta_s"] == pytest.approx(sum(sigma) / 3 / mean_rate)
+    assert row["eta_s_over_eta_r"] == pytest.approx(gdot / mean_rate)
+    # the old estimator, kept for comparison: larger (Jensen), here 1.2037 against 1.1111
+    assert row["eta_s_over_eta_r_mean_of_ratios"] == pytest.approx(sum(gdot / g for g in rates) / 3)
+    assert row["eta_s_over_eta_r_mean_of_ratios"] > row["eta_s_over_eta_r"]
+    # jackknife: the leave-one-out estimates gdot / mean of the other two rates
+    loo = [gdot / ((sum(rates) - g) / 2) for g in rates]
+    m = sum(loo) / 3
+    assert row["eta_s_over_eta_r_se"] == pytest.approx(math.sqrt(2 / 3 * sum((v - m) ** 2 for v in loo)))
+    assert row["eta_s_over_eta_r_late"] == pytest.approx(sum(sigma) / sum(rates) / (sum(late) / 3))
+    assert row["eta_r_late_over_eta_r"] == pytest.approx(sum(late) / 3 / (sum(sigma) / 3 / gdot))
+
+
+def test_the_jackknife_of_a_mean_is_its_standard_error():
+    import numpy as np
+    import stress_flow_curve
+    values = np.array([1.0, 2.5, 0.5, 4.0])
+    se = np.std(values, ddof=1) / 2
+    assert stress_flow_curve.jackknife_se(values, np.mean) == pytest.approx(se)
+
+
+def series_case(tmp_path, seed, rate_of_row, stress_of_row, sigma_r, rows=300):
+    """Series and logs of bench/stress_flow_series.py's runs for one seed."""
+    import stress_flow_series
+    for control, column in (("stress", rate_of_row), ("rate", stress_of_row)):
+        path = stress_flow_series.series_path(series_args(tmp_path), "rep", 0.1, seed, control)
+        with open(path, "w") as f:
+            f.write("# Time-averaged data for fix ts\n# TimeStep v\n")
+            for k in range(rows):
+                f.write(f"{1000 + k + 1} {column(k)} {sigma_r}\n")
+        with open(path[:-len(".series")] + ".in.log", "w") as f:
+            f.write(f"start: sigma_r {sigma_r}\nTotal wall time: 0:00:01\n")
+
+
+def series_args(tmp_path):
+    import argparse
+    # develop 0.01 and average 0.003 at gdot 0.1, dt 0.001: windows of 30 steps, the
+    # bench's (j = 0) from step 100 after the switch
+    return argparse.Namespace(workdir=str(tmp_path), dt=0.001, develop=0.01, average=0.003,
+                              sets=["rep"], rates=[0.1], seeds=[1, 2], out=str(tmp_path / "out"))
+
+
+def test_stress_flow_series_places_and_weighs_the_windows_as_the_bench(tmp_path):
+    import numpy as np
+    import stress_flow_series
+    # seed 1: rate 0.08 and 0.12 by turns, but 0.2 over the bench's window (steps 100
+    # to 129); seed 2: 0.05 throughout. Rate control's stress 0.3, 0.31 by turns.
+    series_case(tmp_path, 1, lambda k: 0.2 if 100 <= k < 130 else (0.08 if k % 2 else 0.12),
+                lambda k: 0.3 + 0.01 * (k % 2), 0.33)
+    series_case(tmp_path, 2, lambda k: 0.05, lambda k: 0.3, 0.2)
+    args = series_args(tmp_path)
+    w = stress_flow_series.windows(args, "rep", 0.1, 1)
+    stress = {x["j"]: x for x in w if x["control"] == "stress"}
+    assert sorted(stress) == list(range(-3, 6))
+    assert stress[0]["gdot_t"] == pytest.approx(0.2)
+    assert stress[1]["gdot_t"] == pytest.approx(0.1)
+    assert stress[1]["eta"] == pytest.approx(0.33 / 0.1)
+    assert stress[1]["gdot_strain_weighted"] == pytest.approx((0.08 ** 2 + 0.12 ** 2) / 2 / 0.1)
+    assert stress[1]["eta_mean_in_time"] == pytest.approx(0.33 * (1 / 0.08 + 1 / 0.12) / 2)
+    rate = {x["j"]: x for x in w if x["control"] == "rate"}
+    assert rate[0]["eta"] == pytest.approx(0.305 / 0.1)
+    per_seed = {s: stress_flow_series.windows(args, "rep", 0.1, s) for s in (1, 2)}
+    row = stress_flow_series.terms("rep", 0.1, per_seed, args)
+    x = np.array([0.2, 0.05]) / 0.1
+    assert row["bench_mean_of_ratios"] == pytest.approx(np.mean(1 / x))
+    assert row["ratio_of_means"] == pytest.approx(1 / np.mean(x))
+    assert row["jensen_cv2"] == pytest.approx(np.var(x, ddof=1) / np.mean(x) ** 2)
+    # long run: seed 1's windows j = 0..5 have mean rate (0.2 + 5 * 0.1) / 6
+    eta_s = [0.33 / ((0.2 + 5 * 0.1) / 6), 0.2 / 0.05]
+    assert row["eta_s_long"] == pytest.approx(np.mean(eta_s))
+    assert row["long_ratio_of_means"] == pytest.approx(np.mean(eta_s) / np.mean([3.05, 3.0]))

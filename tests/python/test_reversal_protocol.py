@@ -260,3 +260,48 @@ def test_bad_protocol_input_stops_with_its_message(tmp_path, words, text):
 def test_the_bad_input_table():
     ids = [c[0] for c in BAD]
     assert len(set(ids)) == len(ids)
+
+
+def test_the_paper_scale_keeps_the_papers_lengths_and_lists_its_steps():
+    paper = reversal.SCALES["paper"]
+    assert (paper["pre_strain"], paper["rest_strain"]) == (6.0, 2.0) and paper["post_strain"] >= 1
+    assert paper["rest_until_still"] and 0 < paper["fast_pre_strain"] < paper["pre_strain"]
+    for rate in paper["rates"]:
+        phases = reversal.phase_steps(paper, rate)
+        per = rate * paper["dt"]
+        # the strain of the two parts of the pre-shear adds up to the paper's 6
+        strain = phases["fast"] * per * paper["fast_pre_rate"] + phases["pre"] * per
+        assert strain == pytest.approx(paper["pre_strain"], rel=1e-4)
+        # the rest: the measured time to stillness (a constant with its source), not 2/gdot
+        assert phases["rest"] == round(reversal.REST_STILL_TIME / paper["dt"])
+        assert phases["rest"] < round(paper["rest_strain"] / per)
+    cost = dict(N=5000, procs=1, steps=500, seconds=0.175, seconds_per_step=3.5e-4, gdot=0.001,
+                date="now", realisations=20,
+                steps_per_realisation={f"{r:g}": reversal.protocol_steps(paper, r)
+                                       for r in paper["rates"]},
+                steps_per_phase={f"{r:g}": reversal.phase_steps(paper, r) for r in paper["rates"]},
+                rest_still_time=reversal.REST_STILL_TIME,
+                core_hours=reversal.core_hours(paper, 3.5e-4))
+    text = reversal.cost_text(cost)
+    phases = reversal.phase_steps(paper, 0.001)
+    assert f"gdot 0.001: fast pre-shear {phases['fast']:,}, pre-shear {phases['pre']:,}, " \
+           f"rest {phases['rest']:,}, reversed shear {phases['post']:,}; total " \
+           f"{sum(phases.values()):,} steps" in text
+    assert f"{cost['core_hours']:.0f} core-hours" in text
+
+
+def test_measure_cost_takes_the_cpu_time_per_step(tmp_path):
+    from lubcontact.reversal import cost as cost_module
+    assert cost_module.cpu_use("Loop time of 1 on 1 procs\n33.3% CPU use with 1 MPI tasks") == \
+        pytest.approx(0.333)
+    settings = dict(reversal.SCALES["paper"], N=200)
+    measured = cost_module.measure_cost(settings, str(tmp_path), steps=100, warmup=10)
+    assert measured["steps"] == 100 and measured["N"] == 200
+    assert 0 < measured["cpu_use"] <= 1.05
+    assert measured["cpu_seconds_per_step"] == pytest.approx(
+        measured["seconds_per_step"] * measured["cpu_use"])
+    assert measured["core_hours"] == pytest.approx(
+        reversal.core_hours(settings, measured["cpu_seconds_per_step"]))
+    text = reversal.cost_text(measured)
+    assert "of CPU time per step, which the estimate takes" in text
+    assert "Steps per phase of one realisation:" in text and "rest until still" in text

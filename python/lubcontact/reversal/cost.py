@@ -29,9 +29,24 @@ def loop_time(log_text):
     return float(seconds), int(procs), int(steps), int(atoms)
 
 
-def measure_cost(settings, outdir, steps=500, warmup=200):
+CPU_USE = re.compile(r"([0-9.]+)% CPU use with")
+
+
+def cpu_use(log_text):
+    """The CPU use (a fraction) LAMMPS reports for the last run of a log: the process's
+    CPU time over the loop's wall time, below 1 when other processes share the core."""
+    found = CPU_USE.findall(log_text)
+    if not found:
+        raise ValueError("no '% CPU use' line in the log")
+    return float(found[-1]) / 100.0
+
+
+def measure_cost(settings, outdir, steps=2000, warmup=200):
     """Run in.cost at the scale's N and fastest rate on one core; returns a dict
-    with the measurement and the core-hour estimate."""
+    with the measurement and the core-hour estimate.  The estimate takes the CPU
+    time per step (the loop time times LAMMPS's CPU use), what a core of its own
+    would take, so that a shared machine's load does not inflate it; the loop
+    time per step and the load average are kept beside it."""
     os.makedirs(outdir, exist_ok=True)
     log = os.path.join(outdir, "log.cost")
     rate = max(settings["rates"])
@@ -39,17 +54,21 @@ def measure_cost(settings, outdir, steps=500, warmup=200):
                               "-var", "gdot", str(rate), "-var", "dt", str(settings["dt"]),
                               "-var", "steps", str(steps), "-var", "warmup", str(warmup)])
     with open(log) as f:
-        seconds, procs, nsteps, atoms = loop_time(f.read())
+        text = f.read()
+    seconds, procs, nsteps, atoms = loop_time(text)
+    use = cpu_use(text)
     per_step = seconds / nsteps
     still = protocol_option(settings, "rest_until_still")
     return dict(N=atoms, procs=procs, steps=nsteps, seconds=seconds, seconds_per_step=per_step,
+                cpu_use=use, cpu_seconds_per_step=per_step * use,
+                load_average=os.getloadavg()[0],
                 gdot=rate, steps_per_realisation={f"{r:g}": protocol_steps(settings, r)
                                                   for r in settings["rates"]},
                 steps_per_phase={f"{r:g}": phase_steps(settings, r) for r in settings["rates"]},
                 protocol={k: settings.get(k, v) for k, v in PROTOCOL_OFF.items()},
                 rest_still_time=settings.get("rest_still_time", REST_STILL_TIME) if still else None,
                 realisations=settings["realisations"],
-                core_hours=core_hours(settings, per_step),
+                core_hours=core_hours(settings, per_step * use),
                 date=time.strftime("%Y-%m-%d %H:%M"), host=os.uname().nodename)
 
 
@@ -76,7 +95,11 @@ def cost_text(cost):
     phases = phase_text(cost)
     return (f"Paper-scale cost: {cost['steps']} steps of in.cost at N = {cost['N']}, gdot "
             f"{cost['gdot']:g}, on {cost['procs']} core took {cost['seconds']:.2f} s "
-            f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}). "
+            f"({1e3 * cost['seconds_per_step']:.2f} ms per step; measured {cost['date']}"
+            + (f", load average {cost['load_average']:.1f}; LAMMPS's CPU use "
+               f"{100 * cost['cpu_use']:.0f} %, so {1e3 * cost['cpu_seconds_per_step']:.2f} ms "
+               "of CPU time per step, which the estimate takes" if "cpu_use" in cost else "")
+            + "). "
             f"One realisation of the protocol is {steps}; "
             f"{cost['realisations']} realisations per rate make about "
             f"{cost['core_hours']:.0f} core-hours (perfect parallel efficiency assumed)."

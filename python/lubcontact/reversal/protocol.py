@@ -59,13 +59,13 @@ PROTOCOL_OFF = dict(fast_pre_strain=0.0, fast_pre_rate=1.0, rest_until_still=Fal
                     still_tol=1e-5)
 
 # The rest's length with rest_until_still yes, for the step count: the time (in the
-# decks' time unit, rate-independent: the speeds left at cessation scale with gdot and
-# the rest's length with 1/gdot) after which one realisation at N 5000, gdot 1e-3 was
-# still, measured for this estimate (bench/NOTES.md, "Paper-scale cost"; rerun: the
-# in.reversal command there, the time in its log's 'the rest was still after' line).
-# Measured, not computed: protocol_steps() takes settings["rest_still_time"] instead
+# decks' time unit; rate-independent, as the speeds left at cessation scale with gdot
+# and the rest's length with 1/gdot) after which a realisation at N 5000, gdot 1e-3,
+# still_tol 1e-5 was still, the longer of two (38.78 and 83.68): a measured value, not
+# computed (bench/protocol_cost.py, case D5000, its logs' 'the rest was still after'
+# line; docs/performance.md section 7).  protocol_steps() takes settings["rest_still_time"] instead
 # when given.  It holds for k_rep 0: a repulsion keeps the rest moving (Fig. 3's sets).
-REST_STILL_TIME = None
+REST_STILL_TIME = 83.68
 
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.
@@ -76,9 +76,13 @@ SCALES = {
     "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
                   rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
                   **dict(RAMP_OFF, ramp=True), **PROTOCOL_OFF),
+    # paper: its protocol lengths (pre-shear 6, rest 2/gdot, reversed to strain 1, as far as
+    # its figures go), the first 4 of the pre-shear at 5 gdot and the rest ended once still
+    # (bench/protocol_cost.py measured both at N 400: docs/performance.md section 7)
     "paper": dict(N=5000, phi=0.54, rates=(0.001, 0.0005), dt=0.001, pre_strain=6.0,
-                  rest_strain=2.0, post_strain=4.0, realisations=20, npoints=60, per_decade=8,
-                  **RAMP_OFF, **PROTOCOL_OFF),
+                  rest_strain=2.0, post_strain=1.0, realisations=20, npoints=60, per_decade=8,
+                  **RAMP_OFF, **dict(PROTOCOL_OFF, fast_pre_strain=4.0, fast_pre_rate=5.0,
+                                     rest_until_still=True)),
 }
 
 # The sweeps of Figs. 2 and 3: one ensemble per case (parameter set of

@@ -8,7 +8,8 @@ fast_pre_strain/fast_pre_rate and rest_until_still; docs/performance.md,
 --run runs the realisations of CASES (at most --jobs at once, default 2) into
 DIR/<case>/r<seed>.dat and log.r<seed>, skipping those whose log says they
 finished; --report prints the tables from what DIR holds:
-  fast pre-shear: F5 (strain 4 at 5 gdot, St 5e-2, then 2 at gdot) against
+  fast pre-shear: F5 (strain 4 at 5 gdot, St 5e-2, then 2 at gdot; F10 at
+    10 gdot, St 0.1) against
     R (the whole pre-shear of 6 at gdot): the steady values over the deck's
     window (the second half of the points at gdot) and over windows of 0.5
     strain after the switch (does the running mean settle, and where);
@@ -43,6 +44,8 @@ CASES = {
     "R": (range(1, 5), LONG_PRE + ["-var", "npoints", "60"]),
     "F5": (range(1, 5), LONG_PRE + ["-var", "fast_pre_strain", "4", "-var", "fast_pre_rate", "5",
                                     "-var", "npoints", "40"]),
+    "F10": (range(1, 5), LONG_PRE + ["-var", "fast_pre_strain", "4", "-var", "fast_pre_rate", "10",
+                                     "-var", "npoints", "40"]),
     "B1": (range(1, 5), SHORT_PRE + ["-var", "rest_strain", "2", "-var", "post_strain", "1",
                                      "-var", "per_decade", "6"]),
     "B2": (range(1, 5), SHORT_PRE + ["-var", "rest_strain", "2", "-var", "post_strain", "1",
@@ -53,7 +56,7 @@ CASES = {
     "C": (range(1, 2), ["-var", "set", "rep_1e-6"] + SHORT_PRE +
           ["-var", "rest_strain", "2", "-var", "post_strain", "0.1", "-var", "per_decade", "2"]
           + STILL),
-    "D5000": (range(1, 2), ["-var", "N", "5000", "-var", "gdot", "0.001", "-var", "pre_strain",
+    "D5000": (range(1, 3), ["-var", "N", "5000", "-var", "gdot", "0.001", "-var", "pre_strain",
                             "0.5", "-var", "fast_pre_strain", "0.4", "-var", "fast_pre_rate", "10",
                             "-var", "rest_strain", "2", "-var", "post_strain", "0.1",
                             "-var", "npoints", "60", "-var", "per_decade", "2"] + STILL),
@@ -112,21 +115,31 @@ def steady_values(table, lo=None, hi=None, rate=0.001):
                 A_xy_steady=m["A_xy"])
 
 
-def report_fast(out):
-    ref, fast = tables(out, "R"), tables(out, "F5")
-    print(f"## Fast pre-shear: F5 ({len(fast)} realisations) against R ({len(ref)})\n")
+def report_fast(out, case="F5"):
+    """F5 against R: for a paper-scale fast part of f (its points at gdot over 6 - f, the
+    deck's window their second half), F5's points over the same strains after its switch
+    at 4; and F5 over windows of 0.5 after the switch.  (z: the difference from R over
+    the combined standard error.)"""
+    ref, fast = tables(out, "R"), tables(out, case)
+    print(f"## Fast pre-shear: {case} ({len(fast)} realisations) against R ({len(ref)})\n")
     if not fast:
         return
+    as_deck = [(f, 4 + (6 - f) / 2, 4 + (6 - f)) for f in (4.0, 4.5, 5.0)]
     windows = [(4.0, 4.5), (4.5, 5.0), (5.0, 5.5), (5.5, 6.0)]
-    head = "| quantity | R, strain 3-6 | F5, 5-6 (deck) | " + \
-        " | ".join(f"F5, {lo:g}-{hi:g}" for lo, hi in windows) + " |"
-    print(head)
-    print("|" + "---|" * (3 + len(windows)))
+    print("| quantity | R, strain 3-6 | " +
+          " | ".join(f"fast {f:g} ({case} {lo:g}-{hi:g}) [z]" for f, lo, hi in as_deck) + " | " +
+          " | ".join(f"{case} {lo:g}-{hi:g}" for lo, hi in windows) + " |")
+    print("|" + "---|" * (2 + len(as_deck) + len(windows)))
     m_ref = [steady_values(t) for t in ref.values()]
-    m_fast = [steady_values(t) for t in fast.values()]
+    m_deck = [[steady_values(t, lo, hi) for t in fast.values()] for _, lo, hi in as_deck]
     m_win = [[steady_values(t, lo, hi) for t in fast.values()] for lo, hi in windows]
     for key, name in STEADY:
-        cells = [fmt(*mean_se([m[key] for m in ms])) if ms else "-" for ms in (m_ref, m_fast)]
+        r = mean_se([m[key] for m in m_ref]) if m_ref else None
+        cells = [fmt(*r) if r else "-"]
+        for ms in m_deck:
+            v = mean_se([m[key] for m in ms])
+            z = (v[0] - r[0]) / np.hypot(v[1], r[1]) if r and np.hypot(v[1], r[1]) > 0 else None
+            cells.append(fmt(*v) + (f" [{z:+.1f}]" if z is not None else ""))
         cells += [fmt(*mean_se([m[key] for m in ms])) for ms in m_win]
         print(f"| {name} | " + " | ".join(cells) + " |")
     print()
@@ -205,7 +218,9 @@ def main(argv=None):
     if args.run:
         run(os.path.abspath(args.run), args.only, args.jobs)
     if args.report:
-        for part in (report_fast, report_rest, report_still):
+        report_fast(os.path.abspath(args.report), "F5")
+        report_fast(os.path.abspath(args.report), "F10")
+        for part in (report_rest, report_still):
             part(os.path.abspath(args.report))
     return 0
 

@@ -3,7 +3,7 @@ checkpoint (-var resume yes) and compare each resumed table with the
 uninterrupted run's (checkpoints on, the same words): the largest absolute
 difference per column and the rows lost or written twice.
 
-    LUBCONTACT_BUILD_DIR=build /usr/bin/python3 bench/kill_resume.py
+    LUBCONTACT_BUILD_DIR=build /usr/bin/python3 bench/kill_resume.py [--protocol cheaper]
 
 writes bench/results/kill_resume.csv (one row per kill) and
 kill_resume_columns.csv (the largest difference of every column per kill),
@@ -33,6 +33,11 @@ DECK = os.path.join(HERE, "..", "examples", "reversal")
 WORDS = ["-var", "N", "400", "-var", "gdot", "0.003", "-var", "pre_strain", "0.6",
          "-var", "rest_strain", "0.2", "-var", "post_strain", "0.5",
          "-var", "checkpoint_every", "20000", "-var", "seed", "1"]
+# more deck words of every run (--protocol), before WORDS: the first -var wins
+PROTOCOL = []
+# the paper scale's cheaper protocol: a fast pre-shear and a rest until still
+CHEAPER = ["-var", "fast_pre_strain", "0.4", "-var", "fast_pre_rate", "5",
+           "-var", "rest_until_still", "yes"]
 # (moment, phase, rows of that phase written when the kill is armed: then
 # --delay seconds, or for 'right after a checkpoint' the next new state file)
 MOMENTS = [("pre-shear", 1, 25), ("rest", 2, 15), ("just after reversal", 3, 8),
@@ -67,7 +72,7 @@ def state_generation(prefix):
 def command(work, name, extra=()):
     out, prefix = os.path.join(work, f"{name}.dat"), os.path.join(work, f"ck_{name}")
     args = [launcher_path(), "-in", "in.reversal", "-screen", "none", "-nocite"] + \
-        list(extra) + WORDS + ["-var", "out", out, "-var", "pdf_prefix",
+        list(extra) + PROTOCOL + WORDS + ["-var", "out", out, "-var", "pdf_prefix",
                                os.path.join(work, f"pdf_{name}"), "-var", "checkpoint", prefix]
     return args, out, prefix
 
@@ -145,9 +150,13 @@ def main(argv=None):
                         help="output prefix (.csv, _columns.csv)")
     parser.add_argument("--delay", type=float, default=0.3,
                         help="seconds from the arming row to the kill")
+    parser.add_argument("--protocol", choices=("default", "cheaper"), default="default",
+                        help="cheaper: with the paper scale's fast pre-shear and rest until "
+                             "still (CHEAPER)")
     args = parser.parse_args(argv)
     os.makedirs(args.work, exist_ok=True)
-    global DECK
+    global DECK, PROTOCOL
+    PROTOCOL = CHEAPER if args.protocol == "cheaper" else []
     DECK = copy_decks(args.work)
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
 

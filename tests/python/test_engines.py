@@ -62,6 +62,8 @@ def test_three_engines_give_the_same_tables_bitwise(tmp_path, ranks, realisation
     for line in printed:
         subprocess.run(line, shell=True, check=True, env=subprocess_env())
     got["printed"] = outputs(tmp_path / "printed/gdot_0.01", realisations)
+    driver(["--out", str(tmp_path / "printed"), "--no-run"] + common)
+    assert (tmp_path / "printed/report.md").exists()
     driver(["--out", str(tmp_path / "slurm"), "--engine", "slurm"] + common)
     job = tmp_path / "slurm/gdot_0.01/job.sh"
     subprocess.run(["bash", "-n", str(job)], check=True)
@@ -100,6 +102,17 @@ def test_partition_wrapper_gives_each_partition_its_own_values(tmp_path, capsys)
     # realisation 1 renders the snapshots; the others take the deck's default
     assert "variable images world yes no no" in wrapper
     assert wrapper[-2:] == ["log ${lubcontact_log}", "include in.reversal"]
+    # checkpoints by default: each partition its own prefix
+    assert f"variable checkpoint world {d}/ckpt.r1 {d}/ckpt.r2 {d}/ckpt.r3" in wrapper
+    assert "checkpoint_every" not in lines[0] and not any("resume" in w for w in wrapper)
+    # --resume: only a realisation with a checkpoint continues from it; the log is left
+    (d / "ckpt.r2.state").write_text("")
+    (d / "log.r2").write_text("killed\n")
+    reversal.main(args + ["--resume", "--checkpoint-every", "900"])
+    wrapper = (tmp_path / "gdot_0.01/in.partition.r1-3").read_text().splitlines()
+    assert "variable resume world no yes no" in wrapper
+    assert "-var checkpoint_every 900" in capsys.readouterr().out
+    assert (d / "log.r2").read_text() == "killed\n" and not (d / "log.r2.1").exists()
     assert (tmp_path / "gdot_0.01/in.partition.r4").exists()
     assert not (d / "r1.dat").exists()
     assert engines.lammps_word("/a b/c") == '"/a b/c"'
@@ -129,6 +142,9 @@ def test_the_decks_define_what_the_wrapper_sets_with_index_only():
     (["--print-command", "--no-run"], "takes no --no-run"),
     (["--checkpoint-every", "0"], "--checkpoint-every 0: expected steps > 0"),
     (["--mpirun", ""], "--mpirun: expected"),
+    (["--checkpoint-every", "100", "--no-checkpoints"], "takes no --no-checkpoints"),
+    (["--override", "checkpoint", "x"], "--override checkpoint x: the engine sets checkpoint"),
+    (["--override", "resume", "yes"], "--override resume yes: the engine sets resume"),
 ])
 def test_bad_engine_input_is_refused_before_anything_is_written(tmp_path, capsys, words,
                                                                 message):
@@ -139,31 +155,35 @@ def test_bad_engine_input_is_refused_before_anything_is_written(tmp_path, capsys
     assert not out.exists()
 
 
-def test_checkpoint_every_is_refused_while_the_deck_takes_no_checkpoints(tmp_path, capsys,
-                                                                         monkeypatch):
-    monkeypatch.setattr(engines, "deck_takes", lambda name: False)
-    with pytest.raises(SystemExit):
-        reversal.main(["--out", str(tmp_path / "out"), "--checkpoint-every", "1000"] + TINY)
-    assert "defines no variable checkpoint" in capsys.readouterr().err
-    assert not (tmp_path / "out").exists()
-
-
 def test_checkpoint_words_follow_the_shared_contract(tmp_path, monkeypatch):
     d = str(tmp_path)
+    case = dict(key="k", dir=d, settings=reversal.SCALES["quick"], rate=0.01)
     plain, every = engines.Engine(), engines.Engine(checkpoint_every=500)
+    off = engines.Engine(checkpoints=False)
     prefix = os.path.join(d, "ckpt.r3")
-    assert engines.checkpoint_words(d, 3, plain, resume=True) == []
-    assert engines.checkpoint_words(d, 3, every, resume=True) == \
+    # checkpoints by default, at the deck's checkpoint_every unless given
+    assert engines.checkpoint_words(case, 3, plain, resume=True) == ["-var", "checkpoint", prefix]
+    assert engines.checkpoint_words(case, 3, off, resume=True) == []
+    assert engines.checkpoint_words(case, 3, every, resume=True) == \
         ["-var", "checkpoint", prefix, "-var", "checkpoint_every", "500"]
+    # what the deck cannot checkpoint runs without
+    for words in (["-var", "model", "stock"], ["-var", "sampling", "print"],
+                  ["-var", "control", "stress"]):
+        assert engines.checkpoint_words(dict(case, extra=words), 3, every, True) == [], words
+    assert engines.no_checkpoints_reason(dict(case, extra=["-var", "model", "stock"])) == \
+        "model stock"
+    assert engines.no_checkpoints_reason(case) is None
     open(prefix + ".state", "w").close()
-    assert engines.checkpoint_words(d, 3, every, resume=False)[-2:] == ["checkpoint_every", "500"]
-    assert engines.checkpoint_words(d, 3, every, resume=True)[-3:] == ["-var", "resume", "yes"]
-    assert engines.checkpoint_words(d, 3, plain, resume=True) == \
+    assert engines.checkpoint_words(case, 3, every, resume=False)[-2:] == \
+        ["checkpoint_every", "500"]
+    assert engines.checkpoint_words(case, 3, every, resume=True)[-3:] == ["-var", "resume", "yes"]
+    # --no-checkpoints: a checkpoint that exists is still continued from
+    assert engines.checkpoint_words(case, 3, off, resume=True) == \
         ["-var", "checkpoint", prefix, "-var", "resume", "yes"]
     # they do not change what is simulated
     words = runner.deck_words(reversal.SCALES["quick"], 0.01, 3)
-    assert runner.identity(words + engines.checkpoint_words(d, 3, every, True)) == \
-        runner.identity(words)
+    assert runner.identity(words + engines.checkpoint_words(case, 3, every, True)
+                           + ["-var", "checkpoint_quit", "2"]) == runner.identity(words)
     # the local engine passes them, and a resumed run keeps the log it continues
     (tmp_path / "log.r3").write_text("first part\n")
     (tmp_path / "log.r3.1").write_text("older\n")
@@ -174,17 +194,14 @@ def test_checkpoint_words_follow_the_shared_contract(tmp_path, monkeypatch):
         return seed, os.path.join(outdir, f"r{seed}.dat"), 0.0
 
     monkeypatch.setattr(runner, "run_one", run_one)
-    case = dict(key="k", dir=d, settings=reversal.SCALES["quick"], rate=0.01)
     list(engines.launch([(case, 3)], every, resume=True))
     assert seen[0][-3:] == ["-var", "resume", "yes"]
     assert (tmp_path / "log.r3.2").read_text() == "first part\n"
     assert not (tmp_path / "log.r3").exists()
 
 
-def test_slurm_script_resumes_from_a_checkpoint_and_skips_what_finished(tmp_path, monkeypatch,
-                                                                        capsys):
+def test_slurm_script_resumes_from_a_checkpoint_and_skips_what_finished(tmp_path, capsys):
     # the script's words without LAMMPS: LMP is a script that writes them down
-    monkeypatch.setattr(engines, "deck_takes", lambda name: True)
     fake = tmp_path / "fake_lmp"
     fake.write_text('#!/bin/sh\nprintf "%s\\n" "$@" > "$WORDS_TO"\n')
     fake.chmod(0o755)
@@ -195,6 +212,7 @@ def test_slurm_script_resumes_from_a_checkpoint_and_skips_what_finished(tmp_path
     text = job.read_text()
     assert "#SBATCH --array=1-5" in text and "#SBATCH --ntasks=4" in text
     assert "LAUNCH=${LAUNCH:-srun}" in text and "sbatch " + str(job) in capsys.readouterr().out
+    assert 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED" -var checkpoint_every 700)' in text
 
     def words(seed):
         env = dict(subprocess_env(), SLURM_ARRAY_TASK_ID=str(seed), LAUNCH="env",
@@ -230,6 +248,12 @@ def test_slurm_script_resumes_from_a_checkpoint_and_skips_what_finished(tmp_path
     reversal.main(["--out", str(out), "--engine", "slurm", "--realisations", "5", "--resume"]
                   + TINY)
     assert "#SBATCH --array=1,3-5" in job.read_text()
+    # checkpoints by default, at the deck's checkpoint_every; none with --no-checkpoints
+    assert 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED")\n' in job.read_text()
+    reversal.main(["--out", str(out), "--engine", "slurm", "--realisations", "5",
+                   "--no-checkpoints"] + TINY)
+    assert 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED" -var resume yes)' in job.read_text()
+    assert 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED")' not in job.read_text()
     assert slurm.array_spec([1, 2, 3, 5, 7, 8]) == "1-3,5,7-8"
 
 
@@ -238,7 +262,8 @@ def test_help_names_the_engines():
                           capture_output=True, text=True, check=True,
                           env=dict(os.environ, COLUMNS="200")).stdout
     for flag in ("--engine {local,partition,slurm}", "--ranks-per-realisation M",
-                 "--print-command", "--checkpoint-every STEPS", "--ranks P", "--mpirun WORDS"):
+                 "--print-command", "--checkpoint-every STEPS", "--ranks P", "--mpirun WORDS",
+                 "--no-checkpoints"):
         assert flag in text
 
 
@@ -249,4 +274,6 @@ def test_local_print_command_is_mpirun_per_realisation(tmp_path, capsys):
     assert len(lines) == 2 and all(" && mpirun -np 2 " in line for line in lines)
     d = tmp_path / "gdot_0.01"
     assert f"-in in.reversal -log {d}/log.r2 -screen none -nocite -var out {d}/r2.dat" in lines[1]
+    assert lines[1].endswith(f" -var set base -var checkpoint {d}/ckpt.r2")
     assert not (d / "r1.dat").exists() and (d / "words.r1.json").exists()
+

@@ -5,6 +5,7 @@
                                             [--override VAR VALUE] [--no-run | --resume] [--cost]
                                             [--engine local|partition|slurm] [--print-command]
                                             [--ranks-per-realisation M] [--checkpoint-every STEPS]
+                                            [--no-checkpoints]
     /usr/bin/python3 -m lubcontact.reversal fidelity|convergence|compare|drag-check ...
 
 Each realisation is in.reversal (examples/reversal/, shipped with the package)
@@ -35,7 +36,10 @@ base in 2a, 2b, 2c and Fig. 1, rep_1e-6 in 2c and Fig. 3.
 in DIR (for example after changing the figures, or to add the cost estimate);
 it stops, naming them, when a realisation there did not finish (its log lacks
 the deck's end line, or its table is missing).
---resume: run only the realisations that have not finished in DIR, then report.
+--resume: run only the realisations that have not finished in DIR, then report;
+every realisation keeps a checkpoint (DIR/<case>/ckpt.r<seed>, in.reversal's
+checkpoint_every or --checkpoint-every STEPS; --no-checkpoints: none), and one
+that has one continues from it instead of from strain 0.
 
 --cost: times in.cost (examples/reversal/) at the scale's N and fastest rate
 on one core and prints the core-hour estimate of the scale's Fig. 1 protocol;
@@ -258,7 +262,9 @@ def main(argv=None):
                              "realisations there did not finish)")
     parser.add_argument("--resume", action="store_true",
                         help="run only the realisations whose log in DIR does not say they "
-                             "finished (after a failure or an interruption), then report all")
+                             "finished (after a failure or an interruption), each from its "
+                             "checkpoint DIR/<case>/ckpt.r<seed> where it has one (its earlier "
+                             "log kept as log.r<seed>.<k>), then report all")
     parser.add_argument("--cost", action="store_true",
                         help="only time in.cost at the scale's N and fastest rate on one core, "
                              "print the core-hour estimate of the scale's protocol and, for the "

@@ -14,10 +14,12 @@ Every engine runs in.reversal with the same -var words per realisation
 * slurm: DIR/<case>/job.sh, a job array of one task per realisation, written and
   not submitted; --no-run afterwards averages, draws and reports what it wrote.
 
-Checkpoints (deck variables checkpoint, checkpoint_every, resume): with
---checkpoint-every STEPS realisation seed keeps them under DIR/ckpt.r<seed>; on
---resume one whose DIR/ckpt.r<seed>.state exists continues from it (-var resume
-yes), its earlier log kept as log.r<seed>.<k>.
+Checkpoints (deck variables checkpoint, checkpoint_every, resume): by default
+realisation seed keeps them under DIR/ckpt.r<seed>, every checkpoint_every steps
+of the deck's default or of --checkpoint-every STEPS (--no-checkpoints: none;
+nor for what the deck cannot checkpoint, UNCHECKPOINTABLE); on --resume one
+whose DIR/ckpt.r<seed>.state exists continues from it (-var resume yes), its
+earlier log kept as log.r<seed>.<k>.
 """
 
 import concurrent.futures
@@ -33,15 +35,24 @@ ENGINES = ("local", "partition", "slurm")
 LOG_VAR = "lubcontact_log"      # the wrapper's world variable of the partitions' logs
 
 
+# what in.reversal cannot checkpoint (it stops with a checkpoint prefix and says why):
+# the realisations of a case with one of these -var values run without checkpoints
+UNCHECKPOINTABLE = (("control", "stress"), ("sampling", "print"), ("model", "stock"))
+# deck variables of the checkpoints that only the engine passes (--override refuses them)
+ENGINE_VARS = ("checkpoint", "checkpoint_every", "resume")
+
+
 class Engine:
     """kind (ENGINES), jobs (local: realisations at once; partition: partitions per
     launch), ranks (per realisation), mpirun (words launching N ranks, N appended),
-    checkpoint_every (steps, or None: no checkpoints), print_command (print, do not run)."""
+    checkpoints (whether the realisations keep checkpoints), checkpoint_every (steps,
+    or None: the deck's default), print_command (print, do not run)."""
 
     def __init__(self, kind="local", jobs=1, ranks=1, mpirun=("mpirun", "-np"),
-                 checkpoint_every=None, print_command=False):
+                 checkpoint_every=None, print_command=False, checkpoints=True):
         self.kind, self.jobs, self.ranks, self.mpirun = kind, jobs, ranks, list(mpirun)
         self.checkpoint_every, self.print_command = checkpoint_every, print_command
+        self.checkpoints = checkpoints
 
     @property
     def runs_nothing(self):
@@ -78,9 +89,17 @@ def add_arguments(parser):
                         help="print the command(s) the engine would run (partition: and write "
                              "its wrapper deck), for a job script, and run nothing")
     parser.add_argument("--checkpoint-every", type=int, default=None, metavar="STEPS",
-                        help="each realisation keeps a checkpoint DIR/<case>/ckpt.r<seed> at "
-                             "its phase boundaries and every STEPS steps; --resume continues "
-                             "from it")
+                        help="steps between checkpoints (default: in.reversal's "
+                             "checkpoint_every). Every realisation keeps a checkpoint "
+                             "DIR/<case>/ckpt.r<seed>, written at its phase boundaries and "
+                             "every STEPS steps (at the next output point), and --resume "
+                             "continues a killed one from it; control stress, sampling print "
+                             "and model stock run without. A run with checkpoints is bitwise "
+                             "reproducible with checkpoints at the same steps, not against "
+                             "one without (each checkpoint moves the positions by round-off)")
+    parser.add_argument("--no-checkpoints", action="store_true",
+                        help="the realisations keep no checkpoints (--resume still continues "
+                             "from one that exists)")
 
 
 def from_args(args, parser):
@@ -104,13 +123,18 @@ def from_args(args, parser):
         parser.error(f"--checkpoint-every {args.checkpoint_every}: expected steps > 0")
     if args.print_command and args.no_run:
         parser.error("--print-command prints the runs' commands: it takes no --no-run")
-    if args.checkpoint_every is not None and not deck_takes("checkpoint"):
-        parser.error(f"--checkpoint-every: {deck_path()} defines no variable checkpoint "
-                     "(this package's deck writes no checkpoints)")
+    if args.checkpoint_every is not None and args.no_checkpoints:
+        parser.error(f"--checkpoint-every {args.checkpoint_every} sets the steps between "
+                     "checkpoints: it takes no --no-checkpoints")
+    for name, value in getattr(args, "override", ()):
+        if name in ENGINE_VARS:
+            parser.error(f"--override {name} {value}: the engine sets {name} itself "
+                         "(--checkpoint-every STEPS, --no-checkpoints, --resume)")
     mpirun = shlex.split(args.mpirun)
     if not mpirun:
         parser.error("--mpirun: expected the words launching N ranks, e.g. 'mpirun -np'")
-    return Engine(args.engine, args.jobs, m, mpirun, args.checkpoint_every, args.print_command)
+    return Engine(args.engine, args.jobs, m, mpirun, args.checkpoint_every, args.print_command,
+                  checkpoints=not args.no_checkpoints)
 
 
 def deck_path():
@@ -129,18 +153,35 @@ def deck_defaults():
     return found
 
 
-def deck_takes(name):
-    return name in deck_defaults()
+def no_checkpoints_reason(case):
+    """The -var of case that in.reversal cannot checkpoint ("model stock", ...), or None."""
+    variables = runner.case_identity(case, 1)["variables"]
+    defaults = deck_defaults()
+    for name, value in UNCHECKPOINTABLE:
+        if variables.get(name, defaults.get(name)) == value:
+            return f"{name} {value}"
+    return None
 
 
-def checkpoint_words(case_dir, seed, engine, resume):
-    """The checkpoint -var words of realisation seed (the shared contract's names)."""
-    prefix = os.path.join(case_dir, f"ckpt.r{seed}")
-    again = resume and os.path.exists(prefix + ".state")
-    if engine.checkpoint_every is None and not again:
+def checkpoint_prefix(case_dir, seed):
+    return os.path.join(case_dir, f"ckpt.r{seed}")
+
+
+def resumes(case, seed, resume):
+    """Whether realisation seed of case continues from its checkpoint (on --resume, when
+    its DIR/ckpt.r<seed>.state exists)."""
+    return bool(resume) and os.path.exists(checkpoint_prefix(case["dir"], seed) + ".state")
+
+
+def checkpoint_words(case, seed, engine, resume):
+    """The checkpoint -var words of realisation seed of case (the shared contract's names)."""
+    prefix = checkpoint_prefix(case["dir"], seed)
+    again = resumes(case, seed, resume)
+    keep = engine.checkpoints and no_checkpoints_reason(case) is None
+    if not keep and not again:
         return []
     words = ["-var", "checkpoint", prefix]
-    if engine.checkpoint_every is not None:
+    if keep and engine.checkpoint_every is not None:
         words += ["-var", "checkpoint_every", str(engine.checkpoint_every)]
     return words + (["-var", "resume", "yes"] if again else [])
 
@@ -159,7 +200,7 @@ def keep_log(case_dir, seed):
 def task_words(case, seed, engine, resume):
     """(-var words, log path) of realisation seed of case; a run resumed from a checkpoint
     keeps its earlier log (keep_log) unless the engine runs nothing."""
-    ckpt = checkpoint_words(case["dir"], seed, engine, resume)
+    ckpt = checkpoint_words(case, seed, engine, resume)
     if "resume" in ckpt and not engine.runs_nothing:
         keep_log(case["dir"], seed)
     words = runner.realisation_words(case["settings"], case["rate"], seed, case["dir"],
@@ -190,11 +231,14 @@ def local_launch(engine):
 
 
 def run_local(tasks, engine, resume):
+    """The local pool; the realisations that failed or stopped before their end are named
+    together, with the deck's last message of each, once the others have run."""
     launch_words = local_launch(engine)
+    failed = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=engine.jobs) as pool:
         futures = {}
         for case, seed in tasks:
-            ckpt = checkpoint_words(case["dir"], seed, engine, resume)
+            ckpt = checkpoint_words(case, seed, engine, resume)
             if "resume" in ckpt:
                 keep_log(case["dir"], seed)
             more = dict(launch=launch_words) if launch_words else {}    # runner.run_one's default
@@ -203,8 +247,16 @@ def run_local(tasks, engine, resume):
                                 case.get("image_prefix") if seed == 1 else None,
                                 **more)] = case["key"]
         for future in concurrent.futures.as_completed(futures):
-            seed, out, wall = future.result()
+            try:
+                seed, out, wall = future.result()
+            except runner.Failed as failure:
+                failed.append(str(failure))
+                continue
             yield futures[future], seed, out, wall
+    if failed:
+        raise SystemExit("reversal: these realisations did not finish (--resume runs them "
+                         "again, from their checkpoints where they have one):\n  "
+                         + "\n  ".join(failed))
 
 
 def shell_line(words, cwd=None):
@@ -287,6 +339,7 @@ def partition_launch(group, engine, resume):
 
 
 def run_partitions(tasks, engine, resume):
+    failed = []
     for group in partition_groups(tasks, engine.jobs):
         command, wrapper, text = partition_launch(group, engine, resume)
         os.makedirs(os.path.dirname(wrapper), exist_ok=True)
@@ -298,13 +351,14 @@ def run_partitions(tasks, engine, resume):
         start = time.time()
         code = subprocess.run(command, cwd=runner.deck_dir()).returncode
         wall = time.time() - start
-        failed = []
         for case, seed in group:
             if runner.finished(case["dir"], seed):
                 yield case["key"], seed, os.path.join(case["dir"], f"r{seed}.dat"), wall
             else:
-                failed.append(os.path.join(case["dir"], f"log.r{seed}"))
-        if failed:
-            raise SystemExit(f"reversal: --engine partition: {shell_line(command)} ended with "
-                             f"exit code {code}; these did not finish: {', '.join(failed)} "
-                             "(--resume runs them again)")
+                log = os.path.join(case["dir"], f"log.r{seed}")
+                failed.append(f"{log} (exit code {code} of {shell_line(command)}): "
+                              f"{runner.deck_message(log)}")
+    if failed:
+        raise SystemExit("reversal: --engine partition: these realisations did not finish "
+                         "(--resume runs them again, from their checkpoints where they have "
+                         "one):\n  " + "\n  ".join(failed))

@@ -81,7 +81,7 @@ def deck_words(settings, rate, seed, extra=()):
 # deck variables that say where the output goes, add pictures or keep checkpoints,
 # not what is simulated
 OUTPUT_VARS = ("out", "pdf_prefix", "images", "image_prefix", "checkpoint", "checkpoint_every",
-               "resume")
+               "resume", "checkpoint_quit")
 
 
 def identity(words):
@@ -121,9 +121,28 @@ def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None, launch=()
     os.makedirs(outdir, exist_ok=True)
     start = time.time()
     words = realisation_words(settings, rate, seed, outdir, extra, image_prefix)
-    args = deck_command("in.reversal", os.path.join(outdir, f"log.r{seed}"), words)
-    subprocess.run(list(launch) + args, cwd=deck_dir(), check=True)
+    log = os.path.join(outdir, f"log.r{seed}")
+    code = subprocess.run(list(launch) + deck_command("in.reversal", log, words),
+                          cwd=deck_dir()).returncode
+    if code or not finished(outdir, seed):
+        raise Failed(f"{log} (exit code {code}): {deck_message(log)}")
     return seed, os.path.join(outdir, f"r{seed}.dat"), time.time() - start
+
+
+class Failed(SystemExit):
+    """A realisation that failed or stopped before its end (run_one)."""
+
+
+def deck_message(log):
+    """The last line of log that in.reversal printed or LAMMPS's ERROR line, if any."""
+    said = "(no log)"
+    if os.path.exists(log):
+        said = "(no message from in.reversal in its log)"
+        with open(log, errors="replace") as f:
+            for line in f:
+                if line.startswith(("in.reversal:", "ERROR")):
+                    said = line.strip()
+    return said
 
 
 def finished(case_dir, seed):
@@ -229,6 +248,9 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=N
         tasks = left
         for case, seed in tasks:    # what each runs with, for later runs to find
             os.makedirs(case["dir"], exist_ok=True)
+            if engines.resumes(case, seed, resume) and os.path.exists(
+                    words_file(case["dir"], seed)):
+                continue    # the words it started with; the deck checks that they are these
             with open(words_file(case["dir"], seed), "w") as f:
                 json.dump(case_identity(case, seed), f, indent=1)
     done = 0

@@ -3,11 +3,11 @@
 The script runs in.reversal with the words of runner.realisation_words (those
 of the local engine), its seed the array task's id; it is written, not
 submitted.  The lines at its top (modules, LAUNCH, LMP, DECKS) are the user's
-to edit.  A task whose realisation finished already does nothing; when the
-deck takes checkpoints (variable checkpoint), one whose checkpoint
-ckpt.r<seed>.state exists continues from it (-var resume yes), its earlier
-log kept as log.r<seed>.<k>, so resubmitting the script resumes what a
-wall-time limit or a node failure cut short.
+to edit.  A task whose realisation finished already does nothing; the
+realisations keep checkpoints as the local engine's do (engines.checkpoint_words),
+and one whose checkpoint ckpt.r<seed>.state exists continues from it (-var
+resume yes), its earlier log kept as log.r<seed>.<k>, so resubmitting the
+script resumes what a wall-time limit or a node failure cut short.
 """
 
 import os
@@ -80,19 +80,21 @@ def script(case, seeds, engine):
     if images:
         lines += [f'if [ "$SEED" = 1 ]; then WORDS+=({bash_array(images)}); fi']
     lines += [f"WORDS+=({bash_array(deck)})"]
-    if engine.checkpoint_every is not None:
-        lines += ['WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED" -var checkpoint_every '
-                  f"{engine.checkpoint_every})"]
-    if engines.deck_takes("checkpoint"):
-        if engine.checkpoint_every is None:
-            check = 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED" -var resume yes)'
-        else:
-            check = "WORDS+=(-var resume yes)"
-        lines += ['if [ -e "$CASE/ckpt.r$SEED.state" ]; then      # continue from the checkpoint',
-                  f"  {check}",
-                  '  k=1; while [ -e "$LOG.$k" ]; do k=$((k + 1)); done',
-                  '  if [ -e "$LOG" ]; then mv "$LOG" "$LOG.$k"; fi',
-                  "fi"]
+    # the checkpoint words of engines.checkpoint_words, decided when the task starts
+    keep = engine.checkpoints and engines.no_checkpoints_reason(case) is None
+    if keep:
+        every = ([] if engine.checkpoint_every is None else
+                 ["-var", "checkpoint_every", str(engine.checkpoint_every)])
+        lines += ['WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED"'
+                  + "".join(" " + w for w in every) + ")"]
+        check = "WORDS+=(-var resume yes)"
+    else:
+        check = 'WORDS+=(-var checkpoint "$CASE/ckpt.r$SEED" -var resume yes)'
+    lines += ['if [ -e "$CASE/ckpt.r$SEED.state" ]; then      # continue from the checkpoint',
+              f"  {check}",
+              '  k=1; while [ -e "$LOG.$k" ]; do k=$((k + 1)); done',
+              '  if [ -e "$LOG" ]; then mv "$LOG" "$LOG.$k"; fi',
+              "fi"]
     lines += ['cd "$DECKS"',
               'exec $LAUNCH "$LMP" -in in.reversal -log "$LOG" -screen none -nocite "${WORDS[@]}"',
               ""]

@@ -155,7 +155,8 @@ def deck_defaults():
 
 def no_checkpoints_reason(case):
     """The -var of case that in.reversal cannot checkpoint ("model stock", ...), or None."""
-    variables = runner.case_identity(case, 1)["variables"]
+    variables = runner.identity(list(case.get("extra", ())))["variables"]    # the -var of
+    # the scale's settings (runner.deck_words) name none of these
     defaults = deck_defaults()
     for name, value in UNCHECKPOINTABLE:
         if variables.get(name, defaults.get(name)) == value:

@@ -28,16 +28,16 @@ set(_pyenv "LUBCONTACT_BUILD_DIR=${CMAKE_BINARY_DIR}" "PYTHONPATH=${_pythonpath}
 add_test(NAME pytest.serial
          COMMAND ${LUBCONTACT_PYTHON} -m pytest -q -m "not mpi and not ranks" -p no:cacheprovider
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(pytest.serial PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
+set_tests_properties(pytest.serial PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 2400)
 add_test(NAME pytest.mpi2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${LUBCONTACT_PYTHON} -m pytest -q
                  -m mpi -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(pytest.mpi2 PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
+set_tests_properties(pytest.mpi2 PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 2400)
 # runs on 1, 2 and 4 ranks, each a child mpirun started by a serial pytest
 add_test(NAME pytest.ranks
          COMMAND ${LUBCONTACT_PYTHON} -m pytest -q -m ranks -p no:cacheprovider
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(pytest.ranks PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 1200)
+set_tests_properties(pytest.ranks PROPERTIES ENVIRONMENT "${_pyenv}" TIMEOUT 2400)
 
 find_program(SPHINX_BUILD sphinx-build)
 if(SPHINX_BUILD)

@@ -11,7 +11,7 @@ import sys
 
 import pytest
 
-from conftest import REPO, subprocess_env
+from conftest import REPO, same_resumed_table, subprocess_env
 from test_engines import TINY, driver, outputs
 
 
@@ -109,6 +109,8 @@ def test_a_killed_ensemble_resumes_to_the_uninterrupted_tables(tmp_path, engine,
     for name in full:
         if name.startswith("words."):
             assert json.loads(full[name]) == json.loads(got[name]), name
+        elif name.endswith(".dat") and name.startswith("r"):
+            assert same_resumed_table(full[name], got[name]), name
         else:
             assert full[name] == got[name], name
     for seed in (1, 2):
@@ -144,6 +146,9 @@ def test_an_ensemble_killed_with_sigkill_resumes_to_the_uninterrupted_table(tmp_
     assert "reversal: done" not in killed
     gen = re.search(r"variable ck_gen equal (\d+)", (d / "ckpt.r1.state").read_text()).group(1)
     driver(["--out", str(tmp_path / "cut"), "--resume"] + one)
-    assert outputs(d, 1) == full
+    got = outputs(d, 1)
+    assert set(got) == set(full)
+    assert all(same_resumed_table(full[n], got[n]) if n.startswith("r") and n.endswith(".dat")
+               else full[n] == got[n] for n in full)
     assert (d / "log.r1.1").read_text() == killed
     assert f"continuing from checkpoint {gen} " in (d / "log.r1").read_text() and int(gen) >= 4

@@ -61,12 +61,12 @@ PROTOCOL_OFF = dict(fast_pre_strain=0.0, fast_pre_rate=1.0, rest_until_still=Fal
 # The rest's length with rest_until_still yes, for the step count: the time (in the
 # decks' time unit; rate-independent, as the speeds left at cessation scale with gdot
 # and the rest's length with 1/gdot) after which a realisation at N 5000, gdot 1e-3,
-# still_tol 1e-5 was still, after the scale's own pre-shear: the mean of the two
-# realisations of the N 5000 ensemble that reached it (1281.02 and 125.82; after a
-# short pre-shear 38.78 and 83.68): a measured value, not computed (their logs'
-# 'the rest was still after' line; docs/performance.md section 7).  protocol_steps() takes settings["rest_still_time"] instead
-# when given.  It holds for k_rep 0: a repulsion keeps the rest moving (Fig. 3's sets).
-REST_STILL_TIME = 703.42
+# still_tol 1e-5 was still, after the scale's own pre-shear: the mean over the four
+# realisations of the N 5000 ensemble (their logs' 'the rest was still after' line;
+# docs/performance.md section 7): a measured value, not computed.  protocol_steps()
+# takes settings["rest_still_time"] instead when given.  It holds for k_rep 0: a
+# repulsion keeps the rest moving (Fig. 3's sets).
+REST_STILL_TIME = 396.645
 
 # Settings of the two scales. quick: Fig. 1 on a 2-core machine in minutes;
 # paper: the paper's protocol (N 5000, St 1e-2, 20 realisations) for a cluster.

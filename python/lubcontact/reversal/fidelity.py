@@ -76,6 +76,10 @@ VARIANTS = [
     Variant("n5000", "N 5000", N5000),
     Variant("legacy_n5000", "legacy_spin_offset yes, N 5000",
             pair_options("legacy_spin_offset yes") + N5000),
+    # the paper's N and protocol lengths, as the paper scale runs them (docs/performance.md
+    # section 7); --override rates and --realisations of BASE still apply
+    Variant("paper_scale", "paper scale: N 5000, pre-shear 6, rest 2/gdot (until still)",
+            ["--scale", "paper"]),
     # it costs about 17 times pair lubcontact per step: a shorter protocol
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
             STOCK + ["--override", "pre_strain", "1.0", "--override", "post_strain", "0.12"]),
@@ -94,7 +98,8 @@ FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
                      "gap_diameter", "mix_volume"],
            "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
-           "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000"],
+           "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000",
+                    "paper_scale"],
            "stock": ["default", "legacy", "stock"],
            "short": ["legacy", "legacy_short", "stock", "stock_short", "legacy_n5000",
                      "stock_n5000"]}

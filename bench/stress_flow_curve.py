@@ -49,25 +49,10 @@ import numpy as np
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "python"))
 from lubcontact import launcher_path  # noqa: E402
-from stress_decks import SHEARED_PACKING  # noqa: E402
+from stress_decks import DEVELOPED, TO_STRESS_CONTROL  # noqa: E402
 from lubcontact.analysis import standard_error  # noqa: E402
 
-DECK = SHEARED_PACKING + """thermo 100000
-variable ndev equal round({develop}/({gdot}*{dt}))
-variable navg equal round({average}/({gdot}*{dt}))
-run ${{ndev}}
-fix avg all ave/time 1 1 1 v_sxy ave running
-run ${{navg}}
-variable sr equal $(f_avg)
-"""
-
-STRESS_TAIL = """unfix avg
-unfix shear
-fix ss all lubcontact/shear_stress ${{sr}} tau {tau} rate0 {gdot}
-variable tilt equal f_ss[3]
-variable hrate equal f_ss[4]
-fix shear all deform 1 xy variable v_tilt v_hrate remap v flip yes
-run ${{ndev}}
+STRESS_TAIL = "unfix avg\n" + TO_STRESS_CONTROL + """run ${{ndev}}
 fix avg all ave/time 1 1 1 f_ss[1] f_ss[5] ave running
 variable w0 equal $(f_ss[2])
 run ${{navg}}
@@ -98,7 +83,7 @@ def run_case(set_name, gdot, seed, args):
 def run_deck(set_name, gdot, seed, args, tail, suffix, parse=True):
     deck = os.path.join(args.workdir, f"in.{set_name}_{gdot:g}_s{seed}{suffix}")
     with open(deck, "w") as f:
-        f.write((DECK + tail).format(repo=REPO, dt=args.dt, gdot=gdot, set=set_name, tau=args.tau,
+        f.write((DEVELOPED + tail).format(repo=REPO, dt=args.dt, gdot=gdot, set=set_name, tau=args.tau,
                                      develop=args.develop, average=args.average))
     proc = subprocess.run([launcher_path(), "-in", deck, "-var", "seed", str(seed), "-log",
                            deck + ".log", "-screen", "none"], capture_output=True, text=True)

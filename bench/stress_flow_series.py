@@ -38,26 +38,14 @@ import numpy as np
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "python"))
 from lubcontact import launcher_path  # noqa: E402
-from stress_decks import SHEARED_PACKING  # noqa: E402
+from stress_decks import DEVELOPED, TO_STRESS_CONTROL  # noqa: E402
 
-START = SHEARED_PACKING + """thermo 100000
-variable ndev equal round({develop}/({gdot}*{dt}))
-variable navg equal round({average}/({gdot}*{dt}))
-variable nlong equal round({long}/({gdot}*{dt}))
-run ${{ndev}}
-fix avg all ave/time 1 1 1 v_sxy ave running
-run ${{navg}}
-variable sr equal $(f_avg)
+START = DEVELOPED + """variable nlong equal round({long}/({gdot}*{dt}))
 print "start: sigma_r $(v_sr:%.10g)"
 unfix avg
 """
 
-STRESS = """unfix shear
-fix ss all lubcontact/shear_stress ${{sr}} tau {tau} rate0 {gdot}
-variable tilt equal f_ss[3]
-variable hrate equal f_ss[4]
-fix shear all deform 1 xy variable v_tilt v_hrate remap v flip yes
-fix ts all ave/time 1 1 1 f_ss[1] f_ss[5] file {series}
+STRESS = TO_STRESS_CONTROL + """fix ts all ave/time 1 1 1 f_ss[1] f_ss[5] file {series}
 run ${{nlong}}
 """
 

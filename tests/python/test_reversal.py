@@ -127,6 +127,44 @@ def test_measurements_find_the_shapes_of_a_synthetic_reversal():
     assert m["s_end_share"] == pytest.approx(0.4 + 0.6 * (1 - np.exp(-6.0)) + 0.5 * bump[-1] - 0.2 * dip[-1])
 
 
+def test_the_true_maximum_the_window_edge_and_the_surge_by_window_start():
+    table, post, bump, _, (n1, n2, _) = synthetic_reversal()
+    m = reversal.measurements(table, settings=None)
+    # the bump at 1e-3 is both the window's maximum and the true one, inside the window
+    assert m["s_l_max_strain"] == m["s_l_peak_strain"] == pytest.approx(1e-3, rel=0.35)
+    assert m["s_l_max_ratio"] == m["s_l_peak_ratio"] == pytest.approx(0.7 / 0.4, rel=0.02)
+    assert m["s_l_peak_at_window_start"] == 0.0
+    # the verdict for each start: the bump (0.4 + 0.3 exp(-(log10(g) + 3)^2 / 0.25)) is
+    # 20 % above all before 1e-4 and 2e-4, not above what it has reached by 5e-4 and 1e-3
+    assert [m["s_l_surge_from_" + s] for s in reversal.measure.SURGE_STARTS] == \
+        [True, True, False, False]
+    assert m["s_l_surge_from_2e-4"] == m["s_l_surge"]      # SURGE_WINDOW's verdict
+    # a decay from the first point: the true maximum there, the window's at its edge
+    table["s_l"] = np.r_[0.4 * np.ones(n1), np.zeros(n2), 0.4 + 3.0 * np.exp(-post / 1e-4)]
+    m = reversal.measurements(table, settings=None)
+    assert m["s_l_max_strain"] == post[0] == pytest.approx(1e-5)
+    assert m["s_l_max_ratio"] == pytest.approx((0.4 + 3.0 * np.exp(-0.1)) / 0.4)
+    first = post[post >= reversal.measure.SURGE_WINDOW[0]][0]
+    assert m["s_l_peak_strain"] == first and m["s_l_peak_at_window_start"] == 1.0
+    assert m["s_l_peak_ratio"] < m["s_l_max_ratio"]
+    assert not any(m["s_l_surge_from_" + s] for s in reversal.measure.SURGE_STARTS)
+
+
+def test_the_transient_over_the_steady_total_stress():
+    table, post, bump, _, (n1, n2, _) = synthetic_reversal()
+    table["s"][:n1] = 2.0                  # sigma_bar 2, steady sigma^l 0.4
+    m = reversal.measurements(table, settings=None)
+    assert m["s_bar"] == pytest.approx(2.0)
+    for name, ratio in (("1e-5", "s_l_ratio_1e-5"), ("early_min", "s_l_early_min_ratio"),
+                        ("1e-4", "s_l_ratio_1e-4"), ("plateau", "s_l_plateau_ratio"),
+                        ("peak", "s_l_peak_ratio"), ("max", "s_l_max_ratio")):
+        assert m[f"s_l_{name}_over_s"] == pytest.approx(m[ratio] * 0.4 / 2.0), name
+    s_l = 0.4 + 0.3 * bump
+    assert m["s_l_max_over_s"] == pytest.approx(np.max(s_l) / 2.0)
+    assert m["s_l_plateau_over_s"] == pytest.approx(
+        np.mean(s_l[(post >= 3e-4) & (post <= 1e-2)]) / 2.0)
+
+
 def test_estimates_are_mean_and_standard_error_over_realisations():
     tables = [synthetic_reversal(c)[0] for c in (0.5, 0.55, 0.65, 0.7)]
     est = reversal.measure.estimates(tables)

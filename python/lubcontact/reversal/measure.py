@@ -22,6 +22,9 @@ PLATEAU = (3e-4, 1e-2)
 # before the window by more than SURGE_ABOVE (the paper's rises by half)
 SURGE_WINDOW = (2e-4, 0.1)
 SURGE_ABOVE = 0.2
+# the window's starts the same verdict is also given for (key s_l_surge_from_<start>);
+# the verdict of record is SURGE_WINDOW's
+SURGE_STARTS = ("1e-4", "2e-4", "5e-4", "1e-3")
 
 
 def ratio(a, b):
@@ -54,14 +57,17 @@ def measurements(table, settings=None, rate=None):
     m["s_l_steady"] = steady("s_l")
     m["s_l_at_1e-4"] = analysis.value_at(strain, rev["s_l"], 1e-4)
     # from 2e-4: the paper's surge follows the resumption of the steady value at <= 1e-4
-    lo, hi = SURGE_WINDOW
-    m["s_l_peak_strain"], m["s_l_peak"] = analysis.peak(strain, rev["s_l"], lo=lo, hi=hi)
-    # a surge is a maximum a good way above every point before the window (the paper's
-    # rises by half), not the tail of a decay into it nor a plateau that began earlier
-    before = strain < lo
-    m["s_l_before_max"] = float(np.max(rev["s_l"][before])) if before.any() else float("nan")
-    m["s_l_surge"] = bool(not before.any()
-                          or m["s_l_peak"] > (1 + SURGE_ABOVE) * m["s_l_before_max"])
+    m["s_l_peak_strain"], m["s_l_peak"], m["s_l_before_max"], m["s_l_surge"] = surge(
+        strain, rev["s_l"], *SURGE_WINDOW)
+    # whether that maximum is the window's first point: censored by the window's edge
+    first = strain[strain >= SURGE_WINDOW[0]]
+    m["s_l_peak_at_window_start"] = (float(m["s_l_peak_strain"] == first[0])
+                                     if np.isfinite(m["s_l_peak"]) else float("nan"))
+    for start in SURGE_STARTS:
+        m["s_l_surge_from_" + start] = surge(strain, rev["s_l"], float(start),
+                                             SURGE_WINDOW[1])[3]
+    # the true maximum after reversal, over every strain from the first point
+    m["s_l_max_strain"], m["s_l_max"] = analysis.peak(strain, rev["s_l"])
     m["Zhmin_min_strain"], m["Zhmin_min"] = analysis.minimum(strain, rev["Zhmin"], hi=0.5)
     m["P_l_min_strain"], m["P_l_min"] = analysis.minimum(strain, rev["P_l"], lo=1e-5, hi=0.1)
     m["s_min_strain"], m["s_min"] = analysis.minimum(strain, rev["s"], lo=1e-3)
@@ -89,20 +95,40 @@ def measurements(table, settings=None, rate=None):
     return m
 
 
+def surge(strain, s_l, lo, hi):
+    """(strain, value) of the maximum of s_l over [lo, hi], the maximum before lo (nan
+    if no point) and whether it is a surge: a maximum a good way (SURGE_ABOVE) above
+    every point before the window (the paper's rises by half), not the tail of a decay
+    into it nor a plateau that began earlier."""
+    peak_strain, peak = analysis.peak(strain, s_l, lo=lo, hi=hi)
+    before = strain < lo
+    before_max = float(np.max(s_l[before])) if before.any() else float("nan")
+    return peak_strain, peak, before_max, bool(not before.any()
+                                                or peak > (1 + SURGE_ABOVE) * before_max)
+
+
 def _ratios(m, strain, rev):
     """The measurements the criteria compare, as shares of their steady values."""
     s_l = m["s_l_steady"]
     plateau = (strain >= PLATEAU[0]) & (strain <= PLATEAU[1])
     early = (strain >= 1e-5) & (strain < SURGE_WINDOW[0])
     s_l_plateau = float(np.mean(rev["s_l"][plateau])) if plateau.any() else float("nan")
-    return {"s_l_ratio_1e-5": analysis.value_at(strain, rev["s_l"], 1e-5) / s_l,
-            # the lowest sigma^l before the surge window: a dip the surge would rise from
-            "s_l_early_min_ratio": (float(np.min(rev["s_l"][early])) / s_l
-                                    if early.any() else float("nan")),
+    # the transient's sigma^l values, each over steady sigma^l (_ratio) and over the
+    # steady total shear stress sigma_bar (_over_s, the normalisation of the paper's figures)
+    transient = {"1e-5": analysis.value_at(strain, rev["s_l"], 1e-5),
+                 # the lowest sigma^l before the surge window: a dip the surge would rise from
+                 "early_min": float(np.min(rev["s_l"][early])) if early.any() else float("nan"),
+                 "1e-4": m["s_l_at_1e-4"], "plateau": s_l_plateau, "peak": m["s_l_peak"],
+                 "max": m["s_l_max"]}
+    over_s = {f"s_l_{k}_over_s": v / m["s_bar"] for k, v in transient.items()}
+    return {"s_l_ratio_1e-5": transient["1e-5"] / s_l,
+            "s_l_early_min_ratio": transient["early_min"] / s_l,
             "s_l_ratio_1e-4": m["s_l_at_1e-4"] / s_l,
             "s_l_peak_ratio": m["s_l_peak"] / s_l,
+            "s_l_max_ratio": m["s_l_max"] / s_l,
             "s_l_plateau": s_l_plateau,
             "s_l_plateau_ratio": s_l_plateau / s_l,
+            **over_s,
             # which parts carry sigma^l over the plateau's strains
             "s_ln_plateau_share": _share(rev, "s_ln", "s_l", plateau),
             "s_lo_plateau_share": _share(rev, "s_lo", "s_l", plateau),

@@ -2,9 +2,12 @@
 
 import os
 
+import numpy as np
 import pytest
+from scipy import stats
 
-from lubcontact.reversal import fidelity
+from lubcontact.reversal import fidelity, significance
+from lubcontact.reversal.measure import Estimate
 from test_convergence import write_ensemble
 
 
@@ -48,6 +51,51 @@ def test_tables_mark_what_differs_from_default(tmp_path):
     assert not legacy[share].startswith("**")
     assert rows["paper"][0][share] == "0.6 ± 0.1"     # report.CRITERIA's
     assert os.path.getsize(os.path.join(out, "fidelity_legacy.png")) > 0
+
+
+def test_welch_p_values_are_scipys():
+    cases = [(Estimate(1.0, 0.1, 4), Estimate(1.3, 0.05, 4)),
+             (Estimate(2.0, 0.3, 2), Estimate(1.1, 0.02, 8)),           # unequal n and SE
+             (Estimate(-2.1, 0.2, 4, log=True), Estimate(-3.0, 0.1, 3, log=True)),
+             (Estimate(0.5, 0.0, 4), Estimate(0.7, 0.1, 4)),            # one SE zero
+             (Estimate(5.0, 1.0, 4), Estimate(5.0, 1.0, 4))]
+    for a, b in cases:
+        expected = stats.ttest_ind_from_stats(a.mean, a.se * np.sqrt(a.n), a.n, b.mean,
+                                              b.se * np.sqrt(b.n), b.n, equal_var=False).pvalue
+        assert significance.welch(a, b) == pytest.approx(expected, rel=1e-10)
+        assert significance.welch(b, a) == pytest.approx(expected, rel=1e-10)
+    # both SEs zero: the same means never differ, different ones always do
+    assert significance.welch(Estimate(0.25, 0.0, 4), Estimate(0.25, 0.0, 4)) == 1.0
+    assert significance.welch(Estimate(0.0, 0.0, 4), Estimate(0.0, 0.0, 2)) == 1.0
+    assert significance.welch(Estimate(0.25, 0.0, 4), Estimate(0.5, 0.0, 4)) == 0.0
+    # the same to the 3 digits the tables print (strains: as values) count as the same
+    assert significance.welch(Estimate(1.0125, 0.0, 4), Estimate(1.0127, 0.0, 4)) == 1.0
+    assert significance.welch(Estimate(1.012, 0.0, 4), Estimate(1.015, 0.0, 4)) == 0.0
+    assert significance.welch(Estimate(-3.0, 0.0, 4, log=True),
+                              Estimate(-3.0002, 0.0, 4, log=True)) == 1.0
+    assert significance.welch(Estimate(-3.0, 0.0, 4, log=True),
+                              Estimate(-3.01, 0.0, 4, log=True)) == 0.0
+    # no test: one realisation on either side, a missing or non-finite value
+    assert significance.welch(Estimate(9.0, 0.0, 1), Estimate(1.0, 0.1, 4)) is None
+    assert significance.welch(Estimate(1.0, 0.1, 4), Estimate(9.0, 0.0, 1)) is None
+    assert significance.welch(Estimate(float("nan"), 0.1, 4), Estimate(1.0, 0.1, 4)) is None
+    assert significance.welch(None, Estimate(1.0, 0.1, 4)) is None
+
+
+def test_holm_steps_down_and_stops():
+    # M 4 at 5 %: thresholds 0.0125, 0.0167, 0.025, 0.05 for the sorted p
+    # 0.005 and 0.01 are rejected, 0.03 > 0.025 stops it: 0.04 is kept though < 0.05
+    assert significance.holm([0.01, 0.04, 0.03, 0.005]) == [True, False, False, True]
+    # step-down, not Bonferroni: 0.02 > 0.05 / 3 but <= 0.05 / 2 once 0.011 is rejected
+    assert significance.holm([0.02, 0.011, 0.5]) == [True, True, False]
+    # ties go together: rejected together ...
+    assert significance.holm([0.02, 0.02, 0.001]) == [True, True, True]
+    # ... or kept together (0.02 > 0.05 / 3 stops at the first of them)
+    assert significance.holm([0.02, 0.02, 0.02, 0.001]) == [False, False, False, True]
+    assert significance.holm([0.06]) == [False] and significance.holm([0.05]) == [True]
+    assert significance.holm([]) == []
+    assert significance.holm([0.01, 0.02], rate=0.01) == [False, False]
+    assert significance.TWO_SIGMA_RATE == pytest.approx(0.0455, abs=1e-4)
 
 
 def test_driver_command_puts_the_variant_after_the_base():

@@ -10,7 +10,8 @@ from conftest import REPO
 MODULES = ["lubcontact", "lubcontact.analysis", "lubcontact.compare", "lubcontact.drag_check",
            "lubcontact.reversal", "lubcontact.reversal.cli", "lubcontact.reversal.convergence",
            "lubcontact.reversal.fidelity", "lubcontact.reversal.report",
-           "lubcontact.reversal.measure", "lubcontact.reversal.criteria"]
+           "lubcontact.reversal.measure", "lubcontact.reversal.criteria",
+           "lubcontact.reversal.significance"]
 
 # 'import lammps' fails whatever is installed, as where python3-lammps is missing
 SHIM = "import sys; sys.modules['lammps'] = None\n"

@@ -11,7 +11,8 @@ report (the Markdown reports), cost (core-hour estimate), accuracy (what
 bench/run accuracy measured), cli (the command line), convergence (ensembles at several St
 against the Stokes limit, python3 -m lubcontact.reversal.convergence) and
 fidelity (the study of docs/fidelity.md, python3 -m
-lubcontact.reversal.fidelity).  The names below are the package's interface.
+lubcontact.reversal.fidelity) with significance (its bold rule: Welch's t-test
+and Holm's procedure).  The names below are the package's interface.
 """
 
 from .accuracy import benchmark_accuracy, benchmark_accuracy_text

@@ -1,6 +1,7 @@
 """The fidelity study's runner and tables on synthetic ensembles (no LAMMPS)."""
 
 import os
+import re
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ from scipy import stats
 from lubcontact.reversal import fidelity, significance
 from lubcontact.reversal.measure import Estimate
 from test_convergence import write_ensemble
+from test_reversal import synthetic_reversal
 
 
 def study_folder(out, name, finished=(1, 2), **changes):
@@ -35,7 +37,10 @@ def test_tables_mark_what_differs_from_default(tmp_path):
     out = str(tmp_path)
     study_folder(out, "default")
     study_folder(out, "legacy", zc_scale=1.2)
-    study_folder(out, "centre", finished=(1,))      # realisation 2 did not finish
+    # realisation 2 did not finish: one realisation, Z_c 20 % up, never bold
+    study_folder(out, "centre", finished=(1,), zc_scale=1.2)
+    # a sigma^l spike at the first point (the same in both realisations)
+    study_folder(out, "stokes", transient=1.0)
     assert fidelity.main(["--no-run", "--out", out]) == 0
     rows = rows_of(os.path.join(out, "fidelity.md"))
     header = rows["variant"][0]
@@ -50,7 +55,40 @@ def test_tables_mark_what_differs_from_default(tmp_path):
     assert float(legacy[zc].strip("*").split()[0]) == pytest.approx(float(default[zc].split()[0]) * 1.2)
     assert not legacy[share].startswith("**")
     assert rows["paper"][0][share] == "0.6 ± 0.1"     # report.CRITERIA's
+    assert centre[zc] == "1.8"                          # one realisation: its value
     assert os.path.getsize(os.path.join(out, "fidelity_legacy.png")) > 0
+    text = open(os.path.join(out, "fidelity.md")).read()
+    titles = [line[3:] for line in text.splitlines() if line.startswith("## ")]
+    assert titles == ["Steady state and rest", "After reversal",
+                      "After reversal, over the steady total stress", "Surge by window start"]
+    # the header's counts: Holm's flags are the bold cells
+    m, flags, old = map(int, re.search(r"M = (\d+) cells; Holm flags (\d+)\. The former rule "
+                                       r"\(.*?\) would flag (\d+)", text).groups())
+    assert flags == text.count("| **") and flags >= 1 and m >= flags
+    stokes = rows[fidelity.BY_NAME["stokes"].label]
+    default = rows[fidelity.BY_NAME["default"].label]     # its row in every table
+    heading = dict(zip(("steady", "reversal", "over_s", "surge"), rows["variant"]))
+    # after reversal: the spike moves sigma^l(1e-5) and the true maximum to strain 1e-5,
+    # not the window's peak (at 1e-3 in both); no window peak at the window's edge
+    rev = dict(zip(heading["reversal"], stokes[1]))
+    assert rev["sigma^l(1e-5) / steady"] == f"**{(0.4 + np.exp(-1)) / 0.4:.3g} ± 0**"
+    assert rev["sigma^l maximum (all strains) / steady"].startswith("**1.92 ± 0")
+    strains = [c for h, c in zip(heading["reversal"], stokes[1]) if h == "its strain"]
+    assert strains[0] == "0.00093 ± 0 dec" and strains[1] == "**1e-05 ± 0 dec**"
+    assert rev["that peak at the window's first point (share)"] == "0 ± 0"
+    # over sigma_bar (1 here): sigma^l itself
+    over_s = dict(zip(heading["over_s"], stokes[2]))
+    assert over_s["sigma^l(1e-5) / sigma_bar"] == f"**{0.4 + np.exp(-1):.3g} ± 0**"
+    assert over_s["sigma^l maximum (all strains) / sigma_bar"] == f"**{0.4 + np.exp(-1):.3g} ± 0**"
+    bump = synthetic_reversal()[2]
+    assert dict(zip(heading["over_s"], default[2]))["sigma^l maximum (all strains) / sigma_bar"] \
+        == f"{0.4 + 0.3 * np.max(bump):.3g} ± 0"
+    # the surge by window start: the bump at 1e-3 (0.7) counts from 1e-4 and 2e-4 only;
+    # the spike (0.77 at 1e-5) takes both: a deterministic difference, bold
+    assert heading["surge"][2:] == ["from 1e-4", "from 2e-4 (the verdict's)", "from 5e-4",
+                                    "from 1e-3"]
+    assert default[3][2:] == ["1 ± 0", "1 ± 0", "0 ± 0", "0 ± 0"]
+    assert stokes[3][2:] == ["**0 ± 0**", "**0 ± 0**", "0 ± 0", "0 ± 0"]
 
 
 def test_welch_p_values_are_scipys():
@@ -96,6 +134,36 @@ def test_holm_steps_down_and_stops():
     assert significance.holm([]) == []
     assert significance.holm([0.01, 0.02], rate=0.01) == [False, False]
     assert significance.TWO_SIGMA_RATE == pytest.approx(0.0455, abs=1e-4)
+
+
+def test_holm_flags_fewer_than_two_standard_errors_over_a_family():
+    """In x, 20 variants 3 SE off default (the former rule and an uncorrected 5 % test
+    flag them all, Holm at M 42 none of them) and one 10 SE off; in y, every variant the
+    same as default with zero errors; and one variant of one realisation far off."""
+    default = {"x": Estimate(1.0, 0.1, 4), "y": Estimate(0.5, 0.0, 4)}
+    measured = {"default": default}
+    for k in range(20):
+        measured[f"v{k}"] = {"x": Estimate(1.0 + 3 * np.hypot(0.1, 0.1), 0.1, 4),
+                             "y": Estimate(0.5, 0.0, 4)}
+    measured["far"] = {"x": Estimate(1.0 + 10 * np.hypot(0.1, 0.1), 0.1, 4),
+                       "y": Estimate(0.5, 0.0, 4)}
+    measured["one"] = {"x": Estimate(9.0, 0.0, 1), "y": Estimate(7.0, 0.0, 1)}
+    for est in measured.values():               # the tables' n column
+        est["s_bar"] = Estimate(1.0, 0.0, est["x"].n)
+    rows = [("x", "x", ""), ("y", "y", "")]
+    tested = fidelity.family(measured, [("t", rows), ("again", rows[:1])])
+    assert len(tested) == 42                   # 21 variants x 2 quantities; not "one"
+    assert tested[("v0", "y")] == 1.0 and ("one", "x") not in tested
+    bold = fidelity.flagged(tested)
+    assert bold == {("far", "x")}
+    text = " ".join(fidelity.rule_lines(measured, tested, bold))
+    assert "M = 42 cells; Holm flags 1." in text
+    assert "would flag 21; chance alone would make about 0.046 M = 2 such flags" in text
+    lines = fidelity.table_lines(measured, rows, {n: n for n in measured}, bold)
+    cells = {line.split(" | ")[0][2:]: line.split(" | ") for line in lines}
+    assert cells["far"][2].startswith("**") and not cells["v0"][2].startswith("**")
+    assert cells["one"][2] == "9" and cells["one"][3] == "7 |"    # no SE, never bold
+    assert "paper" not in cells                # no paper values: no paper row
 
 
 def test_driver_command_puts_the_variant_after_the_base():

@@ -10,7 +10,22 @@ variant whose folder holds finished realisations, so rerunning the study
 runs only what is missing.  Then DIR/fidelity.md tabulates the section-7
 quantities of every variant (mean and standard error over realisations) and
 DIR/fidelity_<figure>.png overlays the curves after reversal of each list of
-FIGURES; both cover every variant with finished realisations in DIR.
+FIGURES; both cover every variant with finished realisations in DIR.  After
+reversal the tables give sigma^l over its steady value and over the steady total
+shear stress, the peak over measure.SURGE_WINDOW and the true maximum over every
+strain (with the share of realisations whose window peak is the window's first
+point), and the surge verdict for several starts of the window.
+
+Bold: a cell is in bold when its variant differs from `default` beyond chance, over
+all the report's cells at once: per cell a two-sided Welch t-test against default
+(significance.welch), then Holm's step-down procedure over every tested cell of the
+tables (the family) at a family-wise error rate of 5 % (significance.holm).  Both
+standard errors zero: bold when the means differ (a deterministic difference),
+never when they are the same to the 3 significant digits printed.  One realisation
+(or non-finite values): no test, never bold.  The report's header gives the
+family's size M, how many cells are flagged, and how many the former
+two-standard-error rule would flag (and about how many of those chance alone would
+give).
 """
 
 import argparse
@@ -25,7 +40,8 @@ from .. import analysis, compare
 from . import runner
 from .convergence import case_estimates, difference, rate_of
 from .criteria import CRITERIA, paper_value_text
-from .measure import estimate_text
+from .measure import SURGE_ABOVE, SURGE_STARTS, SURGE_WINDOW, estimate_text
+from .significance import FAMILY_RATE, TWO_SIGMA_RATE, holm, welch
 
 # N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
@@ -136,12 +152,28 @@ STEADY = [("eta_r", "eta / eta_f", "-"), ("contact_share", "sigma^c / sigma", ""
           ("open_close_ratio", "sigma^l opening / closing", ""),
           ("Pc_share", "P^c / P", "> 0.5"), ("spin_steady", "spin / flow's", "-"),
           ("Zc_end_rest", "Z_c, end of rest", "~0")]
+PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
+         if c.figure == "1"}
+
+
+def strain_text(x):
+    """A strain as the tables' headings write it: 2e-4, 0.1."""
+    return f"{x:g}" if x >= 1e-3 else f"{x:.0e}".replace("e-0", "e-")
+
+
+WINDOW = "..".join(map(strain_text, SURGE_WINDOW))
 REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
             ("s_l_early_min_ratio", "sigma^l minimum 1e-5..2e-4 / steady", "~1"),
             ("s_l_ratio_1e-4", "sigma^l(1e-4) / steady", ""),
             ("s_l_plateau_ratio", "sigma^l plateau 3e-4..1e-2 / steady", "~1.5 (holds to 1e-2)"),
-            ("s_l_peak_ratio", "sigma^l peak / steady", ""),
+            ("s_l_peak_ratio", f"sigma^l peak {WINDOW} / steady", ""),
             ("s_l_peak_strain", "its strain", ""),
+            ("s_l_peak_at_window_start", "that peak at the window's first point (share)",
+             "0 (near 1e-3)"),
+            # the paper's peak is its maximum after reversal
+            ("s_l_max_ratio", "sigma^l maximum (all strains) / steady",
+             paper_value_text(PAPER["s_l_peak_ratio"])),
+            ("s_l_max_strain", "its strain", paper_value_text(PAPER["s_l_peak_strain"])),
             ("s_l_surge", "a surge (share of realisations)", "1"),
             ("Zhmin_min_strain", "Z_hmin minimum: strain", ""),
             ("Pl_min_share", "min P^l / P", "< 0"),
@@ -151,8 +183,21 @@ REVERSAL = [("s_l_ratio_1e-5", "sigma^l(1e-5) / steady", "~1 (<= 1e-4)"),
             ("s_min_share", "min sigma / steady", "< 1"),
             ("Zc_end", "Z_c at the end", "recovers"),
             ("spin_at_1e-2", "spin(1e-2) / flow's", "-")]
-PAPER = {key: paper for c in CRITERIA.values() for key, paper in c.paper.items()
-         if c.figure == "1"}
+# the same transient sigma^l over the steady total shear stress (the paper's figures')
+OVER_S = [("s_l_1e-5_over_s", "sigma^l(1e-5) / sigma_bar", ""),
+          ("s_l_early_min_over_s",
+           f"sigma^l minimum 1e-5..{strain_text(SURGE_WINDOW[0])} / sigma_bar", ""),
+          ("s_l_1e-4_over_s", "sigma^l(1e-4) / sigma_bar", ""),
+          ("s_l_plateau_over_s", "sigma^l plateau 3e-4..1e-2 / sigma_bar", ""),
+          ("s_l_peak_over_s", f"sigma^l peak {WINDOW} / sigma_bar", ""),
+          ("s_l_max_over_s", "sigma^l maximum (all strains) / sigma_bar", "")]
+# the surge verdict (share of realisations) for other starts of the window
+SURGE_BY_START = [("s_l_surge_from_" + start, f"from {start}"
+                   + (" (the verdict's)" if float(start) == SURGE_WINDOW[0] else ""), "")
+                  for start in SURGE_STARTS]
+TABLES = [("Steady state and rest", STEADY), ("After reversal", REVERSAL),
+          ("After reversal, over the steady total stress", OVER_S),
+          ("Surge by window start", SURGE_BY_START)]
 
 
 def paper_value(key, said):
@@ -161,35 +206,78 @@ def paper_value(key, said):
 
 
 def differs(est, reference):
-    """More than two combined standard errors apart, and by more than the 3
-    significant digits the tables print."""
+    """The former rule, now only counted: more than two combined standard errors
+    apart, and by more than the 3 significant digits the tables print."""
     relative, inside = difference(est, reference)
     return not inside and abs(relative) > 1e-3
 
 
-def cell(est, reference):
-    """'mean ± se', in bold when more than two combined standard errors from the
-    reference's."""
+def family(measured, tables=TABLES):
+    """{(variant, key): Welch p-value against default} of every cell of the tables that
+    has a test (significance.welch; each quantity once)."""
+    reference = measured.get("default", {})
+    keys = list(dict.fromkeys(k for _, rows in tables for k, _, _ in rows))
+    tested = {}
+    for name, est in measured.items():
+        for key in keys if name != "default" else ():
+            p = welch(est.get(key), reference.get(key))
+            if p is not None:
+                tested[(name, key)] = p
+    return tested
+
+
+def flagged(tested, rate=FAMILY_RATE):
+    """The cells of the family Holm's procedure rejects at the family-wise rate."""
+    cells = list(tested)
+    return {c for c, r in zip(cells, holm([tested[c] for c in cells], rate)) if r}
+
+
+def rule_lines(measured, tested, bold):
+    """The header's statement of the bold rule with its counts."""
+    reference = measured.get("default", {})
+    old = sum(differs(measured[name][key], reference[key]) for name, key in tested)
+    m = len(tested)
+    return [f"**Bold**: different from `default` beyond chance over the whole report. Each "
+            "cell is tested against `default`'s by a two-sided Welch t-test on its mean ± "
+            "standard error over realisations (strains in decades; Welch-Satterthwaite "
+            "degrees of freedom), then Holm's step-down procedure over every tested cell of "
+            f"the tables below together (the family) holds the family-wise error rate at "
+            f"{FAMILY_RATE:.0%}. Cells without a test are never bold: a variant with one "
+            "realisation (or default with one), and values that are not finite. Where both "
+            "standard errors are zero, the same means (to the 3 significant digits printed) "
+            "count as p = 1 (never bold) and different means as p = 0 (a deterministic "
+            "difference: bold).", "",
+            f"The family: M = {m} cells; Holm flags {len(bold)}. The former rule (more than "
+            f"two combined standard errors apart) would flag {old}; chance alone would make "
+            f"about {TWO_SIGMA_RATE:.3f} M = {TWO_SIGMA_RATE * m:.0f} such flags (M times the "
+            "two-sided 2-sigma rate of a normal variable): approximate, since the variants "
+            "share their seeds with `default` (their cells are correlated) and with few "
+            "realisations the standard errors are themselves uncertain (which raises the "
+            "rate).", ""]
+
+
+def cell(est, bold=False):
+    """'mean ± se' (one realisation: its value), in bold when flagged."""
     if est is None or not np.isfinite(est.mean):
         return "-"
     if est.n < 2:    # one realisation: no standard error
         return estimate_text(est).split(" ±")[0]
     text = estimate_text(est)
-    if reference is not None and est is not reference and differs(est, reference):
-        text = f"**{text}**"
-    return text
+    return f"**{text}**" if bold else text
 
 
-def table_lines(measured, rows, labels):
-    """A markdown table, one row per variant, one column per quantity."""
-    reference = measured.get("default", {})
+def table_lines(measured, rows, labels, bold=frozenset()):
+    """A markdown table, one row per variant, one column per quantity; the cells
+    (variant, key) of bold in bold; the paper's row when it says anything."""
+    papers = [paper_value(k, p) for k, _, p in rows]
     lines = ["| variant | n | " + " | ".join(h for _, h, _ in rows) + " |",
-             "|---|---|" + "---|" * len(rows),
-             "| paper | | " + " | ".join(paper_value(k, p) for k, _, p in rows) + " |"]
+             "|---|---|" + "---|" * len(rows)]
+    if any(papers):
+        lines.append("| paper | | " + " | ".join(papers) + " |")
     for name, est in measured.items():
         n = est["s_bar"].n
         lines.append(f"| {labels[name]} | {n} | " + " | ".join(
-            cell(est.get(k), reference.get(k)) for k, _, _ in rows) + " |")
+            cell(est.get(k), (name, k) in bold) for k, _, _ in rows) + " |")
     return lines
 
 
@@ -214,14 +302,20 @@ def report(out):
     tables = {name: finished_tables(d) for name, d in found.items() if d}
     tables = {name: t for name, t in tables.items() if t}
     labels = {v.name: v.label for v in VARIANTS}
-    lines = ["# Fidelity study: the section-7 quantities of every variant", "",
-             "Mean ± standard error over realisations (n; one realisation: its value); "
-             "**bold**: more than two combined standard errors from `default`. Steady values are means over the second half "
-             "of the pre-shear; sigma^l after reversal is over its steady value. Written by "
-             "`python3 -m lubcontact.reversal.fidelity`.", ""]
     measured = {name: case_estimates(t, rate_of(found[name])) for name, t in tables.items()}
-    for title, rows in (("Steady state and rest", STEADY), ("After reversal", REVERSAL)):
-        lines += [f"## {title}", ""] + table_lines(measured, rows, labels) + [""]
+    tested = family(measured)
+    bold = flagged(tested)
+    lines = ["# Fidelity study: the section-7 quantities of every variant", "",
+             "Mean ± standard error over realisations (n; one realisation: its value). "
+             "Steady values are means over the second half of the pre-shear; sigma^l after "
+             "reversal is over its steady value, and in the third table over the steady "
+             "total shear stress sigma_bar. The window of the peak and of the surge verdict "
+             f"is {WINDOW} (a surge: its maximum more than {SURGE_ABOVE:.0%} above every point "
+             "before it); the last table moves its start. Written by "
+             "`python3 -m lubcontact.reversal.fidelity`.", ""]
+    lines += rule_lines(measured, tested, bold)
+    for title, rows in TABLES:
+        lines += [f"## {title}", ""] + table_lines(measured, rows, labels, bold) + [""]
     for figure, names in FIGURES.items():
         members = [BY_NAME[n] for n in names if n in tables]
         if len(members) < 2:
@@ -239,7 +333,8 @@ def report(out):
 
 def main(argv=None, prog=None):
     parser = argparse.ArgumentParser(prog=prog or "python3 -m lubcontact.reversal.fidelity",
-                                     description=__doc__.split("\n\n")[0])
+                                     description=__doc__.split("\n\n")[0],
+                                     epilog=" ".join(__doc__.split("\n\n")[-1].split()))
     parser.add_argument("--only", nargs="+", choices=sorted(BY_NAME), default=None,
                         help="run these variants only (default: all)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)

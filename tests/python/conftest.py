@@ -246,46 +246,16 @@ def shear_commands(data_path, L, gdot=0.1, newton="on", every=1, check="yes", dt
     return cmds
 
 
-# LAMMPS 4Feb2025 sums the pair tallies and forces of a run resumed from a
-# restart file in another order than the run that wrote it (29Sep2021, with
-# pair lubcontact's ordering of each run's first neighbour list, does not):
-# a resumed table then parts from the uninterrupted one by round-off, which
-# the dynamics amplify.  RESUMED_TOLERANCE bounds that for the tests' short
-# runs, relative to each column's largest magnitude.
-RESUMED_TOLERANCE = 1e-6
-# The pressures of the tangential forces (r . F_t = 0: zero but for round-off).
-ROUND_OFF_COLUMNS = ("P_lt", "P_ct")
+def read_restart(path):
+    """The read_restart command that takes a file's positions as they are, as
+    examples/reversal/checkpoint_resume.lmp does: LAMMPS from 23Jun2022 on
+    remaps every atom read into the box unless told noremap, a round trip
+    through the box's fractional coordinates that moves some by one bit;
+    29Sep2021 does not remap by default and knows no noremap."""
+    return f"read_restart {path}" + (" noremap" if lammps_version() >= 20220623 else "")
 
 
 def same_resumed_table(reference, resumed):
     """Whether the text of a resumed run's in.reversal table is the uninterrupted
-    run's: byte for byte against LAMMPS 29Sep2021; against 4Feb2025 the same
-    rows and comment lines, every value within RESUMED_TOLERANCE of its
-    column's largest magnitude (ROUND_OFF_COLUMNS: of the pressure P's)."""
-    if reference == resumed:
-        return True
-    if isinstance(reference, bytes):
-        reference, resumed = reference.decode(), resumed.decode()
-    if lammps_version() < 20250204:
-        return False
-    a, b = reference.splitlines(), resumed.splitlines()
-    if len(a) != len(b) or a[0] != b[0]:
-        return False
-    rows = []
-    for x, y in zip(a, b):
-        if x.startswith("#") or y.startswith("#"):
-            if x != y:
-                return False
-            continue
-        u, v = x.split(), y.split()
-        if len(u) != len(v) or u[:2] != v[:2]:     # phase and strain: the same points
-            return False
-        rows.append(([float(w) for w in u], [float(w) for w in v]))
-    names = a[0].split()[1:]
-    pressure = max(abs(r[0][names.index("P")]) for r in rows) if rows else 0.0
-    for j in range(len(rows[0][0]) if rows else 0):
-        # the tangential forces' pressures are round-off alone: scaled by P's
-        scale = pressure if names[j] in ROUND_OFF_COLUMNS else max(abs(r[0][j]) for r in rows)
-        if any(abs(r[0][j] - r[1][j]) > RESUMED_TOLERANCE * scale for r in rows):
-            return False
-    return True
+    run's, byte for byte (against 29Sep2021 and 4Feb2025 alike)."""
+    return reference == resumed

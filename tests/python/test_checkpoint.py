@@ -13,7 +13,7 @@ import time
 
 import pytest
 
-from conftest import EXAMPLES, lammps_version, same_resumed_table, subprocess_env
+from conftest import EXAMPLES, same_resumed_table, subprocess_env
 from lubcontact import reversal
 
 DECK = os.path.join(EXAMPLES, "reversal")
@@ -170,17 +170,15 @@ def test_every_variable_that_changes_the_run_is_in_the_identity():
     assert written == variables - NOT_IDENTITY
 
 
-# LAMMPS 4Feb2025 orders a run's pair tallies after read_restart otherwise
-# (the resumed tables' round-off columns: conftest.same_resumed_table)
-@pytest.mark.xfail(lammps_version() >= 20250204, strict=True,
-                   reason="4Feb2025 sums a run read from a restart file in another order")
 def test_a_run_continued_from_a_restart_file_sums_in_the_order_of_one_continued_in_memory(
         tmp_path):
     """pair lubcontact orders each run's first neighbour list (init_style), as the
     first run after read_restart does: a run that starts two steps after the list
     of the run before was built sums its pairs in the same order, to the last bit,
-    as a run started from a restart file written there."""
-    from conftest import pack_suspension, run_deck, shear_commands
+    as a run started from a restart file written there.  The file's positions are
+    read as they are (conftest.read_restart: noremap on LAMMPS from 23Jun2022 on,
+    whose default remap moves some by one bit, as checkpoint_resume.lmp does)."""
+    from conftest import pack_suspension, read_restart, run_deck, shear_commands
     data = str(tmp_path / "packing.data")
     L = pack_suspension(data, N=150, phi=0.5)
     thermo = ["thermo_modify format float %.17g", "thermo 10"]
@@ -189,7 +187,7 @@ def test_a_run_continued_from_a_restart_file_sums_in_the_order_of_one_continued_
     first = shear_commands(data, L) + thermo + [
         "run 100 post no", "run 2 post no", f"write_restart {tmp_path}/at102.restart",
         "write_restart /dev/null", "run 2 post no", "run 100 post no"]
-    again = [f"read_restart {tmp_path}/at102.restart"] + shear_commands(data, L, read=False) \
+    again = [read_restart(f"{tmp_path}/at102.restart")] + shear_commands(data, L, read=False) \
         + thermo + ["run 2 post no", "run 100 post no"]
     lines = []
     for commands in (first, again):

@@ -1,6 +1,7 @@
 """The Stokes-number convergence tool on synthetic ensembles (no LAMMPS)."""
 
 import os
+import re
 
 import numpy as np
 import pytest
@@ -80,11 +81,10 @@ def deck_columns():
     return header.split('"')[1].lstrip("# ").split()
 
 
-def test_the_driver_report_holds_the_st_convergence_of_its_rates(tmp_path):
-    from lubcontact.reversal import cli
-    out = tmp_path / "run"
+def driver_ensembles(out, contacts=(0.55, 0.65)):
+    """The quick scale's two rates as the deck writes them, for the driver's --no-run."""
     for rate, transient in (("0.003", 1.0), ("0.0015", 0.5)):
-        folder = write_ensemble(out / f"gdot_{rate}", transient=transient)
+        folder = write_ensemble(out / f"gdot_{rate}", transient=transient, contacts=contacts)
         for name in os.listdir(folder):    # the columns the figures draw, as the deck writes
             path = os.path.join(folder, name)
             with open(path) as f:
@@ -93,9 +93,49 @@ def test_the_driver_report_holds_the_st_convergence_of_its_rates(tmp_path):
             table = {n: data[:, k] for k, n in enumerate(names)}
             full = [table.get(n, np.zeros(len(data))) for n in deck_columns()]
             np.savetxt(path, np.column_stack(full), header=" ".join(deck_columns()))
+
+
+def test_the_driver_report_holds_the_st_convergence_of_its_rates(tmp_path):
+    from lubcontact.reversal import cli
+    out = tmp_path / "run"
+    driver_ensembles(out)
     assert cli.main(["--no-run", "--scale", "quick", "--realisations", "2",
                      "--out", str(out)]) == 0
     text = (out / "report.md").read_text()
     assert "## Stokes-number convergence" in text
     assert "| quantity | St 0.03 (2) | St 0.015 (the lowest run) | largest St within 5% |" in text
     assert (out / "convergence.png").stat().st_size > 0
+
+
+def test_each_no_row_of_the_driver_report_links_to_the_fidelity_pages_explanation(tmp_path):
+    # a contact share far above the paper's 0.6: that row says no, others yes
+    from conftest import REPO
+    from lubcontact.reversal import cli
+    out = tmp_path / "run"
+    driver_ensembles(out, contacts=(0.85, 0.9))
+    assert cli.main(["--no-run", "--scale", "quick", "--realisations", "2",
+                     "--out", str(out)]) == 0
+    page = os.path.join(REPO, "docs", "fidelity.md")
+    with open(page) as f:       # the page's section anchors, as GitHub makes them
+        anchors = {re.sub(r"[^\w\- ]", "", line.lstrip("#").strip().lower()).replace(" ", "-")
+                   for line in f if line.startswith("#")}
+    lines = (out / "report.md").read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("| shape"))
+    rows = [[cell.strip() for cell in line.strip()[1:-1].split("|")]
+            for line in lines[start:] if line.startswith("|")]
+    rows = rows[:next((k for k, r in enumerate(rows) if len(r) != 5), len(rows))]
+    assert rows[0][-1] == "why not (docs/fidelity.md)" and len(rows) > 10
+    shown = {row[0]: row[3] for row in rows[2:]}
+    assert shown[next(r[0] for r in rows if r[0].startswith("steady: contact share"))] == "no"
+    assert "yes" in shown.values()
+    for shape, measured, paper, verdict, why in rows[2:]:
+        if verdict == "yes":
+            assert why == "", shape
+            continue
+        found = re.fullmatch(r"([^\[\]]+) \(\[fidelity\.md, section (\d)\]\(([^)#]+)#([\w-]+)\)\)\.",
+                             why)
+        assert found, (shape, why)
+        sentence, section, target, anchor = found.groups()
+        assert ". " not in sentence and len(sentence) > 40, shape        # one sentence
+        assert os.path.samefile(os.path.join(out, target), page), shape
+        assert anchor in anchors and anchor.startswith(section + "-"), (shape, anchor)

@@ -57,6 +57,20 @@ def test_every_criterion_cites_the_physics_page_and_reports_use_its_wording():
                                              "short_rest_surge")]
 
 
+def test_every_figure1_criterion_says_where_the_fidelity_page_explains_a_no():
+    from lubcontact.reversal import criteria, report
+    from conftest import REPO
+    with open(os.path.join(REPO, "docs", "fidelity.md")) as f:
+        headings = {line.lstrip("#").strip() for line in f if line.startswith("## ")}
+    figure1 = {k for k, c in criteria.CRITERIA.items() if c.figure == "1"}
+    assert set(report.FIDELITY_WHY) == figure1
+    for name, (heading, sentence) in report.FIDELITY_WHY.items():
+        assert heading in headings, name
+        assert sentence.endswith(".") and ". " not in sentence, name
+    assert report.anchor("1. The paper's statements, one row each") == \
+        "1-the-papers-statements-one-row-each"
+
+
 def test_the_decks_are_package_data_with_the_repositorys_layout(tmp_path, monkeypatch):
     from conftest import EXAMPLES
     from lubcontact.reversal import runner

@@ -5,20 +5,81 @@ realisations, measure.estimates()).
 """
 
 import os
+import re
 
 from . import measure
 from .accuracy import benchmark_accuracy_text
 from .cost import cost_text
-from .criteria import figure1_shapes, sweep_shapes
+from .criteria import CRITERIA, figure1_shapes, sweep_shapes
 from .protocol import SWEEPS, stokes_number
 
 
-def shape_table(rows):
-    """The report's table of [(shape, measured, paper, shown)]."""
-    return (["| shape (docs/physics.rst, What the paper reports) | measured (mean ± SE) | paper | shown? |",
-             "| --- | --- | --- | --- |"]
-            + [f"| {shape} | {measured} | {paper or '-'} | {'yes' if shown else 'no'} |"
-               for shape, measured, paper, shown in rows])
+def shape_table(rows, why=None):
+    """The report's table of [(shape, measured, paper, shown)]; why: {shape: text} of the
+    rows not shown, a last column (Fig. 1: fidelity_why())."""
+    if why is None:
+        return (["| shape (docs/physics.rst, What the paper reports) | measured (mean ± SE) | paper | shown? |",
+                 "| --- | --- | --- | --- |"]
+                + [f"| {shape} | {measured} | {paper or '-'} | {'yes' if shown else 'no'} |"
+                   for shape, measured, paper, shown in rows])
+    return (["| shape (docs/physics.rst, What the paper reports) | measured (mean ± SE) | paper | "
+             "shown? | why not (docs/fidelity.md) |", "| --- | --- | --- | --- | --- |"]
+            + [f"| {shape} | {measured} | {paper or '-'} | {'yes' if shown else 'no'} | "
+               f"{'' if shown else why.get(shape, '')} |" for shape, measured, paper, shown in rows])
+
+
+# docs/fidelity.md, where it says why a Fig. 1 shape differs from the paper: {criterion:
+# (the section's heading, one sentence)}; tests/python/test_reversal_package.py checks
+# that every Fig. 1 criterion has one and that the headings are the page's.
+FIDELITY_PAGE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__))))), "docs", "fidelity.md")
+_CHOICES = "3. The model's open choices"
+_LEGACY = "4. The legacy spin offset and the stock route"
+_ROBUST = ("5. Conclusion", "The fidelity page reproduces this shape at its own settings "
+           "(conclusion 4), so a no here comes from this run's settings or its noise.")
+FIDELITY_WHY = {
+    "steady_contact": (_CHOICES, "The contact share stays above the paper's under every open "
+                       "choice of the model, nearest to it with no lubrication between "
+                       "overlapping spheres."),
+    "steady_Zc": (_CHOICES, "Z_c stays above the paper's under every open choice of the model "
+                  "and with the paper's own contact threshold, nearest to it with no "
+                  "lubrication between overlapping spheres."),
+    "steady_P": _ROBUST,
+    "steady_open_close": (_CHOICES, "Opening and closing lubrication come out equal only with "
+                          "no lubrication between overlapping spheres."),
+    "rest_Zc": _ROBUST,
+    "rest_fabric": _ROBUST,
+    "reversal_resumes": (_LEGACY, "With the model as the paper prints it sigma^l jumps at once "
+                         "to a plateau above its steady value; a start near the steady "
+                         "magnitude appears only with the spin offset of LAMMPS's "
+                         "lubricate/poly, and only at some box sizes."),
+    "reversal_surge": (_LEGACY, "No open choice of the model gives a surge; one like the "
+                       "paper's, larger and earlier, appears only with the spin offset of "
+                       "LAMMPS's lubricate/poly, the code of the paper's time."),
+    "reversal_Zhmin": ("1. The paper's statements, one row each", "The minimum of Z_hmin comes "
+                       "later than the paper's in every variant, converged in St."),
+    "reversal_P_l": _ROBUST,
+    "reversal_A_sign": _ROBUST,
+    "reversal_recovers": _ROBUST,
+    "reversal_minimum": _ROBUST,
+    "rate_collapse": _ROBUST,
+}
+
+
+def anchor(heading):
+    """The anchor of a Markdown heading as GitHub makes it (lower case, punctuation
+    dropped, spaces to hyphens)."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def fidelity_why(outdir, page=FIDELITY_PAGE):
+    """{shape: one sentence and a link to its section of docs/fidelity.md} of the Fig. 1
+    criteria, the link relative to outdir where the repository's page is there."""
+    target = os.path.relpath(page, outdir) if os.path.exists(page) else "docs/fidelity.md"
+    target = target.replace(os.sep, "/")
+    return {CRITERIA[key].shape: f"{text.rstrip('.')} ([fidelity.md, section "
+                                 f"{heading.split('.')[0]}]({target}#{anchor(heading)}))."
+            for key, (heading, text) in FIDELITY_WHY.items()}
 
 
 SHOWN_RULE = ("Where the paper states a value (column paper, as read in the shape's wording), "
@@ -75,7 +136,7 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
              *([STOCK_MODEL_TEXT, ""] if model == "stock" else []),
              f"Numbers below are for St = {stokes_number(rates[-1]):g}, ± the standard error "
              f"over its {n} realisations. {SHOWN_RULE}", "",
-             *shape_table(figure1_shapes(means, settings, realisations))]
+             *shape_table(figure1_shapes(means, settings, realisations), fidelity_why(outdir))]
     lines += ["", "Figures: " + ", ".join(f"`{os.path.basename(p)}`" for p in figure_paths), ""]
     if convergence:
         lines += ["## Stokes-number convergence", "",

@@ -311,3 +311,31 @@ def test_stress_flow_series_places_and_weighs_the_windows_as_the_bench(tmp_path)
     eta_s = [0.33 / ((0.2 + 5 * 0.1) / 6), 0.2 / 0.05]
     assert row["eta_s_long"] == pytest.approx(np.mean(eta_s))
     assert row["long_ratio_of_means"] == pytest.approx(np.mean(eta_s) / np.mean([3.05, 3.0]))
+
+
+def test_quick_preshear_windows_and_holm_per_quantity():
+    import numpy as np
+    import quick_preshear as qp
+    # Holm within each quantity: p 0.001, 0.02, 0.04 of three windows: 0.001 <= 0.05/3
+    # rejects, 0.02 <= 0.05/2 rejects, 0.04 <= 0.05 rejects; 0.03 as the smallest of
+    # another quantity's three does not (above 0.05/3)
+    rows = [dict(quantity="eta/eta_f", p=p) for p in (0.04, 0.001, 0.02)] + \
+        [dict(quantity="Z_c", p=p) for p in (0.03, 0.5, 0.9)]
+    qp.holm(rows)
+    assert [r["different"] for r in rows] == [True, True, True, False, False, False]
+    # a pre-shear whose stress is 2 up to strain 1 and 1 after, with noise: the early
+    # window differs from the late plateau, a window inside the plateau does not
+    strain = np.arange(0.1, 2.01, 0.1)
+    runs = {}
+    for seed in range(1, 7):
+        noise = np.random.default_rng(seed).normal(0.0, 0.05, len(strain))
+        s = np.where(strain <= 1.0 + 1e-9, 2.0, 1.0) + noise
+        runs[seed] = dict(phase=np.ones_like(strain), strain=strain, s=s, s_c=0.8 * s,
+                          Zc=2.5 + noise, s_lo=s, s_lc=s, A_xy=-0.03 + noise)
+    out = qp.compare(runs, (1.0, 2.0), [(0.0, 1.0), (1.0, 1.5)])
+    eta = {r["lo"]: r for r in out if r["quantity"] == "eta/eta_f"}
+    assert eta[0.0]["diff"] == pytest.approx(1.0 / (qp.ETA_F * qp.GDOT), rel=0.05)
+    assert eta[0.0]["different"] and not eta[1.0]["different"]
+    assert eta[1.0]["p"] > 0.05 and abs(eta[1.0]["diff"]) < 3 * eta[1.0]["diff_se"]
+    with pytest.raises(ValueError, match="no pre-shear points"):
+        qp.steady_values(runs[1], 3.0, 3.5)

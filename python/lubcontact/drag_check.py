@@ -105,7 +105,8 @@ def main(argv=None, prog=None):
         settings_list.append((int(N), float(rate), float(dt)))
     cases = []
     for N, rate, dt in settings_list:
-        settings = dict(reversal.SCALES["quick"], N=N, dt=dt, rates=(rate,))
+        # the quick scale with the pre-shear fix_lubcontact_drag.rst's runs had
+        settings = dict(reversal.SCALES["quick"], N=N, dt=dt, rates=(rate,), pre_strain=1.5)
         for drag in (0, 1):
             cases.append(dict(key=(setting_key(N, rate, dt), drag), settings=settings, rate=rate,
                               extra=["-var", "drag_scale", str(drag)],

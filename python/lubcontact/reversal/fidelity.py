@@ -27,9 +27,11 @@ from .convergence import case_estimates, difference, rate_of
 from .criteria import CRITERIA, paper_value_text
 from .measure import estimate_text
 
-# N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
+# N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations, and the
+# pre-shear the page's runs had (the quick scale's until it was lengthened; variant pre6
+# is the paper's)
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
-        "--ramp", "no"]
+        "--ramp", "no", "--override", "pre_strain", "1.5"]
 
 
 class Variant(NamedTuple):

@@ -73,8 +73,12 @@ REST_STILL_TIME = 703.42
 SCALES = {
     # quick: the settings bench/run accuracy found free (dt 1e-3, k_n 2e4, h_max 0.05, full
     # lubrication), the budget spent on a low St (0.03, 0.015), and after reversal the rate
-    # ramp, which gives the Stokes-limit transient for 3 % more steps (performance.md)
-    "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=1.5,
+    # ramp, which gives the Stokes-limit transient for a few per cent more steps
+    # (performance.md); the pre-shear the shortest whose steady window (its second half)
+    # starts after the running mean has settled, so that its steady values are the
+    # plateau's within the scale's noise (bench/quick_preshear.py; docs/tutorial_reversal.md
+    # section 6)
+    "quick": dict(N=400, phi=0.54, rates=(0.003, 0.0015), dt=0.001, pre_strain=3.0,
                   rest_strain=0.5, post_strain=1.0, realisations=2, npoints=30, per_decade=6,
                   **dict(RAMP_OFF, ramp=True), **PROTOCOL_OFF),
     # paper: its protocol lengths (pre-shear 6, rest 2/gdot, reversed to strain 1, as far as

@@ -102,6 +102,8 @@ def test_the_driver_report_holds_the_st_convergence_of_its_rates(tmp_path):
     assert cli.main(["--no-run", "--scale", "quick", "--realisations", "2",
                      "--out", str(out)]) == 0
     text = (out / "report.md").read_text()
+    from lubcontact.reversal import SCALES
+    assert f"a pre-shear of {SCALES['quick']['pre_strain']:g} instead of 6, " in text
     assert "## Stokes-number convergence" in text
     assert "| quantity | St 0.03 (2) | St 0.015 (the lowest run) | largest St within 5% |" in text
     assert (out / "convergence.png").stat().st_size > 0

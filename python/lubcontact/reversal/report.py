@@ -165,6 +165,7 @@ def figure1_report(means, settings, scale, outdir, figure_paths, walls, snapshot
         lines += [f"What the quick scale costs in accuracy against the paper's protocol: "
                   f"N = {settings['N']} instead of 5000 (noise, finite size), St up to "
                   f"{stokes_number(max(rates)):g} instead of < 1e-2 in the pre-shear (inertia; {inertia}), "
+                  f"a pre-shear of {settings['pre_strain']:g} instead of 6, "
                   f"a rest of {settings['rest_strain']}/gdot instead of 2/gdot, and "
                   f"{settings['realisations']} realisations per rate instead of 20.", ""]
         text = benchmark_accuracy_text(settings, rates)

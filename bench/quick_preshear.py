@@ -21,6 +21,8 @@ seed).
   F5: its first 4 at 5 gdot (St 0.15, fast_pre_strain/fast_pre_rate), then 4
       at gdot with the points: against R's plateau, whether the fast part is
       fine at this St.
+  S: a pre-shear of 4 at the quick scale's slower rate, gdot 1.5e-3 (St
+      0.015), seeds 1 to 4: against R's plateau, whether it settles alike.
 """
 
 import argparse
@@ -45,7 +47,10 @@ CASES = {
     "R": (range(1, 9), ["-var", "npoints", "80"]),
     "F5": (range(1, 9), ["-var", "fast_pre_strain", "4", "-var", "fast_pre_rate", "5",
                          "-var", "npoints", "40"]),
+    "S": (range(1, 5), ["-var", "gdot", "0.0015", "-var", "pre_strain", "4",
+                        "-var", "npoints", "40"]),
 }
+RATES = {"S": 0.0015}     # a case's gdot where it is not GDOT
 STEADY = [("eta_r", "eta/eta_f"), ("contact_share", "sigma^c/sigma"), ("Zc_steady", "Z_c"),
           ("open_close_ratio", "sigma^l opening/closing"), ("A_xy_steady", "A_12")]
 WINDOW = 0.5
@@ -78,25 +83,29 @@ def tables(out, case):
             for s in CASES[case][0] if runner.finished(os.path.join(out, case), s)}
 
 
-def steady_values(table, lo, hi):
-    """STEADY's quantities over phase 1's points with lo < strain <= hi."""
+def steady_values(table, lo, hi, rate=GDOT):
+    """STEADY's quantities over phase 1's points with lo < strain <= hi (rate: the run's
+    gdot, for eta/eta_f)."""
     pre = np.flatnonzero(table["phase"] == 1)
     strain = table["strain"][pre]
     pre = pre[(strain > lo + 1e-9) & (strain <= hi + 1e-9)]
     if len(pre) == 0:
         raise ValueError(f"no pre-shear points in ({lo:g}, {hi:g}]")
     m = {c: float(np.mean(table[c][pre])) for c in ("s", "s_c", "Zc", "s_lo", "s_lc", "A_xy")}
-    return dict(eta_r=m["s"] / (ETA_F * GDOT), contact_share=m["s_c"] / m["s"], Zc_steady=m["Zc"],
+    return dict(eta_r=m["s"] / (ETA_F * rate), contact_share=m["s_c"] / m["s"], Zc_steady=m["Zc"],
                 open_close_ratio=m["s_lo"] / m["s_lc"], A_xy_steady=m["A_xy"])
 
 
-def compare(runs, ref, windows):
+def compare(runs, ref, windows, ref_runs=None, rate=GDOT):
     """Per window and quantity: mean, SE over the seeds, the paired difference from the
-    reference window (mean and SE) and its two-sided t-test's p-value."""
+    reference window (mean and SE; of ref_runs, at GDOT, if given: the same seeds) and
+    its two-sided t-test's p-value; rate: the gdot of runs."""
     rows = []
+    ref_runs = runs if ref_runs is None else ref_runs
+    seeds = [seed for seed in runs if seed in ref_runs]
     for lo, hi in windows:
-        vals = [steady_values(t, lo, hi) for t in runs.values()]
-        refs = [steady_values(t, *ref) for t in runs.values()]
+        vals = [steady_values(runs[seed], lo, hi, rate) for seed in seeds]
+        refs = [steady_values(ref_runs[seed], *ref) for seed in seeds]
         for key, name in STEADY:
             v = np.array([m[key] for m in vals])
             d = v - np.array([m[key] for m in refs])
@@ -194,7 +203,7 @@ def write_runs(path, runs_by_case):
                 strain = t["strain"][t["phase"] == 1]
                 first = WINDOW * np.floor((np.min(strain) - 1e-9) / WINDOW)
                 for lo in np.arange(first, np.max(strain) - 1e-9, WINDOW):
-                    m = steady_values(t, lo, lo + WINDOW)
+                    m = steady_values(t, lo, lo + WINDOW, RATES.get(case, GDOT))
                     w.writerow([case, seed, f"{lo:g}", f"{lo + WINDOW:g}"] +
                                [f"{m[k]:.6g}" for k, _ in STEADY])
 
@@ -254,6 +263,16 @@ def report(out, csv_path):
                     "points at gdot) against R's plateau (paired by seed)", rows_f, "strain")
         write_csv(csv_path, rows_f, "F5", "after_switch")
         by_case["F5"] = fast
+    slow = tables(out, "S")
+    if len(slow) >= 2:
+        windows = [(lo, lo + WINDOW) for lo in np.arange(0.0, 4.0 - 1e-9, WINDOW)]
+        rows_s = compare(slow, PLATEAU, windows + [(p / 2, p) for p in (1.5, 2.0, 3.0, 4.0)],
+                         ref_runs=runs, rate=RATES["S"])
+        print_table(f"S ({len(slow)} seeds, gdot {RATES['S']:g}, St 0.015): windows of "
+                    f"{WINDOW:g}, then the deck windows of P 1.5, 2, 3, 4, against R's "
+                    "plateau at gdot 3e-3 (paired by seed)", rows_s, "strain")
+        write_csv(csv_path, rows_s, "S", "slow_rate")
+        by_case["S"] = slow
     write_runs(base + "_runs.csv", by_case)
 
 

@@ -43,9 +43,11 @@ from .criteria import CRITERIA, paper_value_text
 from .measure import SURGE_ABOVE, SURGE_STARTS, SURGE_WINDOW, estimate_text
 from .significance import FAMILY_RATE, TWO_SIGMA_RATE, holm, welch
 
-# N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations
+# N 400, phi 0.54, St 1e-2 (gdot 0.001) at a uniform rate, 4 realisations, and the
+# pre-shear the page's runs had (the quick scale's until it was lengthened; variant pre6
+# is the paper's)
 BASE = ["--scale", "quick", "--realisations", "4", "--override", "rates", "0.001",
-        "--ramp", "no"]
+        "--ramp", "no", "--override", "pre_strain", "1.5"]
 
 
 class Variant(NamedTuple):

@@ -489,7 +489,7 @@ def test_cli_subcommands_run_the_studies(capsys, tmp_path):
         reversal.main(["--help"])
     out = capsys.readouterr().out
     assert "SUBCOMMAND [its options]" in out.split("\n\n")[0]
-    for name in ("fidelity", "convergence", "compare", "drag-check"):
+    for name in ("fidelity", "convergence", "compare", "drag-check", "phi-scan"):
         assert f"\n    {name} " in out, name
         with pytest.raises(SystemExit) as done:
             reversal.main([name, "--help"])
@@ -507,7 +507,7 @@ def test_cli_subcommands_run_the_studies(capsys, tmp_path):
     assert "the subcommand comes first" in capsys.readouterr().err
     # the modules run on their own as before
     for module in ("lubcontact.reversal.fidelity", "lubcontact.reversal.convergence",
-                   "lubcontact.compare", "lubcontact.drag_check"):
+                   "lubcontact.compare", "lubcontact.drag_check", "lubcontact.reversal.phi_scan"):
         usage = subprocess.run([sys.executable, "-m", module, "--help"], check=True,
                                capture_output=True, text=True).stdout.split("\n")[0]
         assert usage.startswith(f"usage: python3 -m {module} "), usage

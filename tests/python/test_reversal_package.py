@@ -110,5 +110,5 @@ def test_pip_installs_the_driver_with_its_decks(tmp_path):
         out = subprocess.run(command, cwd=tmp_path, env=env, check=True, capture_output=True,
                              text=True).stdout
         for word in ("--figure", "--scale", "--out", "--cost-file", "fidelity", "convergence",
-                     "compare", "drag-check"):
+                     "compare", "drag-check", "phi-scan"):
             assert word in out, (command, word)

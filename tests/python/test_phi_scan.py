@@ -153,6 +153,17 @@ def test_offsets_and_the_statements_at_the_crossing():
     assert verdict["A_12"] == "no"
     assert verdict["eta / eta_f"] == "-"
     assert "The two offsets agree within two combined standard errors." in lines
+    assert lines[-1] == ("There the paper's steady statements do not hold together: "
+                         "not A_12; not measured: sigma^l opening / closing, P^c / P.")
+    for phi in (0.52, 0.54):
+        est[phi].update(A_xy_steady=measure.Estimate(-0.01, 0.0, 4),
+                        open_close_ratio=measure.Estimate(1.1, 0.1, 4))
+    assert phi_scan.table_lines(est, phi_scan.calibrate(est))[-1] == \
+        "There the paper's steady statements do not hold together: not measured: P^c / P."
+    for phi in (0.52, 0.54):
+        est[phi]["Pc_share"] = measure.Estimate(0.9, 0.1, 4)
+    assert phi_scan.table_lines(est, phi_scan.calibrate(est))[-1] == \
+        "There the paper's steady statements hold together."
     # one offset far off: they differ
     est[0.45]["contact_share"] = measure.Estimate(0.20, 0.001, 4)
     est[0.47]["contact_share"] = measure.Estimate(0.32, 0.001, 4)

@@ -93,16 +93,10 @@ def case_dir(out, phi):
 
 def driver_args(phi, out, N=2000, realisations=4, jobs=None, engine=()):
     """The driver's arguments of one phi: the same words for every run of the scan."""
-    words = ["--scale", "paper", "--out", phi_dir(out, phi), "--override", "N", str(N),
-             "--override", "phi", phi_name(phi)]
-    for key, value in SETTINGS[:1]:
+    words = ["--scale", "paper", "--out", phi_dir(out, phi), "--realisations", str(realisations)]
+    for key, value in [("N", str(N)), ("phi", phi_name(phi))] + SETTINGS:
         words += ["--override", key, value]
-    words += ["--realisations", str(realisations)]
-    for key, value in SETTINGS[1:]:
-        words += ["--override", key, value]
-    if jobs is not None:
-        words += ["--jobs", str(jobs)]
-    return words + list(engine) + ["--resume"]
+    return words + (["--jobs", str(jobs)] if jobs else []) + list(engine) + ["--resume"]
 
 
 def run(phi, out, **options):
@@ -173,11 +167,8 @@ def crossings(est, key, level):
 def outside_text(est, key, level):
     """Which side of the scan a level lies on that no pair of phis brackets."""
     means = [est[p][key].mean for p in sorted(est)]
-    if all(m > level for m in means):
-        return f"outside the scan (above {level:g} at every phi)"
-    if all(m < level for m in means):
-        return f"outside the scan (below {level:g} at every phi)"
-    return "outside the scan"
+    side = "above" if min(means) > level else "below" if max(means) < level else None
+    return f"outside the scan ({side} {level:g} at every phi)" if side else "outside the scan"
 
 
 def at_crossing(est, key, crossing):
@@ -283,11 +274,19 @@ def table_lines(est, cal):
               f"{PAPER_CROSSINGS[0][1]:g} (interpolated between phi {phi_name(c.lo)} and "
               f"{phi_name(c.hi)}):", "", "| quantity | ours | paper | holds? |",
               "|---|---|---|---|"]
+    verdicts = {q.heading: holds(q, cal.at.get(q.key)) for q in QUANTITIES[1:]}
     for q in QUANTITIES[1:]:
-        verdict = holds(q, cal.at.get(q.key))
+        verdict = verdicts[q.heading]
         lines.append(f"| {q.heading} | {text(cal.at.get(q.key))} | {paper_text(q)} | "
                      + ("-" if verdict is None else "yes" if verdict else "no") + " |")
-    return lines
+    failed = [q.heading for q in QUANTITIES[1:] if verdicts[q.heading] is False]
+    missing = [q.heading for q in QUANTITIES[1:]
+               if verdicts[q.heading] is None and q.value is not None]
+    if failed or missing:
+        return lines + ["", "There the paper's steady statements do not hold together: "
+                        + "; ".join(f"{what} {', '.join(names)}" for what, names in
+                                    (("not", failed), ("not measured:", missing)) if names) + "."]
+    return lines + ["", "There the paper's steady statements hold together."]
 
 
 def report(est, out, settings_text):

@@ -233,3 +233,24 @@ def test_the_scan_runs_the_driver_with_the_words_of_the_lead_s_runs(tmp_path, ca
     with open(os.path.join(phi_scan.case_dir(out, 0.5), "words.r1.json")) as f:
         assert json.load(f) == LEAD_WORDS
     assert phi_scan.phi_name(0.505) == "0.505" and phi_scan.phi_name(0.5) == "0.50"
+    # the words the scan expects are those, from the driver's own settings code
+    assert phi_scan.scan_identity(0.5, out, 2000, 1) == LEAD_WORDS
+
+
+def test_realisations_of_other_settings_are_refused(tmp_path, capsys):
+    out = str(tmp_path)
+    folder = write_phi(out, 0.50)
+    for seed in (1, 2, 3, 4):       # what a scan at N 2000 wrote
+        with open(os.path.join(folder, f"words.r{seed}.json"), "w") as f:
+            json.dump(phi_scan.scan_identity(0.5, out, 2000, seed), f)
+    assert phi_scan.main(["--no-run", "--out", out, "--phis", "0.50"]) == 0
+    capsys.readouterr()
+    # the same folders read as a scan at N 400: refused, naming them, before running
+    for more in ([], ["--no-run"]):
+        with pytest.raises(SystemExit) as e:
+            phi_scan.main(more + ["--out", out, "--phis", "0.50", "--N", "400"])
+        assert e.value.code == 2
+        err = capsys.readouterr().err
+        assert "holds realisations of other settings" in err
+        assert all(os.path.join(folder, f"words.r{s}.json") in err for s in (1, 2, 3, 4))
+

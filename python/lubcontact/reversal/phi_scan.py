@@ -5,21 +5,18 @@ at every phi of a scan, and the phi at which ours reads the paper's contact shar
         [--phis 0.45,0.47,...] [--N 2000] [--realisations 4] [--jobs J] \\
         [--engine E] [--ranks-per-realisation M] [--out DIR] [--no-run]
 
-Each phi is one run of the driver (python3 -m lubcontact.reversal, with
---resume, its output log DIR/phi_<phi>.log) at the paper scale with SETTINGS
-(N 2000, St 1e-2, the paper's pre-shear of 6 with its fast part, a rest of
-0.01/gdot and the reversed shear to 0.1 only: the scan needs the steady state)
-into DIR/phi_<phi>/; a phi whose realisations finished there is not run again.
-Then the steady values (measure.measurements(), the Fig. 1 report's: means over
-the second half of the pre-shear's points) of every realisation give each
+Each phi is one run of the driver with --resume (paper scale, SETTINGS; its log
+DIR/phi_<phi>.log) into DIR/phi_<phi>/; realisations that finished there are not
+run again, and those whose words.r<seed>.json are another scan's are refused.
+Then measure.measurements()'s steady values (the Fig. 1 report's) give each
 QUANTITY's mean ± standard error per phi; the phi at which the contact share
-crosses the paper's 0.6 and 0.3 (linear between the bracketing phis of the
-scan, its error from their standard errors), the offsets phi_paper - phi_ours
-they imply, and the other statements read at the first crossing.
-DIR/phi_scan.md holds the table, DIR/phi_scan.png each quantity against phi.
+crosses the paper's 0.6 and 0.3 (linear between bracketing phis), the offsets
+phi_paper - phi_ours, and the other statements at the first crossing, in
+DIR/phi_scan.md and DIR/phi_scan.png (docs/phi_scan.md).
 """
 
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -29,8 +26,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import analysis
-from . import engines, measure, runner
+from . import cli, engines, measure, runner
 from .criteria import CRITERIA, Paper, agrees
+from .protocol import SCALES
 
 PHIS = "0.45,0.47,0.50,0.52,0.54,0.56"
 PHI_MAX = 0.64          # random close packing: no steady shear flow above it
@@ -51,7 +49,6 @@ class Quantity(NamedTuple):
 # The paper's steady statements (Ness & Sun, section "Steady flow and cessation"),
 # with the precision criteria.CRITERIA reads them to; Z_c is the paper's, the
 # contacts above 1e-6 of the steady pressure (in.reversal's column Zc_P).
-CONTACT = CRITERIA["steady_contact"].paper["contact_share"]
 PAPER_CROSSINGS = ((0.54, 0.6), (0.47, 0.3))        # (phi, contact share) the paper quotes
 QUANTITIES = [
     Quantity("contact_share", "sigma^c / sigma", "0.6 at phi 0.54, 0.3 at phi 0.47", None),
@@ -97,6 +94,27 @@ def driver_args(phi, out, N=2000, realisations=4, jobs=None, engine=()):
     for key, value in [("N", str(N)), ("phi", phi_name(phi))] + SETTINGS:
         words += ["--override", key, value]
     return words + (["--jobs", str(jobs)] if jobs else []) + list(engine) + ["--resume"]
+
+
+def scan_identity(phi, out, N, seed):
+    """runner.identity() of realisation seed of phi, from the driver's own settings
+    code (cli.apply_overrides, cli.figure1_cases), as driver_args() runs it."""
+    settings = dict(SCALES["paper"])
+    extra = cli.apply_overrides(settings, [("N", str(N)), ("phi", phi_name(phi))] + SETTINGS)
+    return runner.case_identity(cli.figure1_cases(settings, phi_dir(out, phi), extra)[0], seed)
+
+
+def other_scans(out, phis, N, realisations):
+    """The words.r<seed>.json in the scan's folders whose words are not this scan's."""
+    bad = []
+    for phi in phis:
+        for seed in range(1, realisations + 1):
+            path = runner.words_file(case_dir(out, phi), seed)
+            if os.path.exists(path):
+                with open(path) as f:
+                    if json.load(f) != scan_identity(phi, out, N, seed):
+                        bad.append(path)
+    return bad
 
 
 def run(phi, out, **options):
@@ -302,38 +320,9 @@ def report(est, out, settings_text):
     path = os.path.join(out, "phi_scan.md")
     with open(path, "w") as f:
         f.write("\n".join(lines))
+    from .phi_scan_figure import draw      # which imports this module
     draw(est, cal, os.path.join(out, "phi_scan.png"))
     return path
-
-
-def draw(est, cal, path):
-    """Each quantity against phi with its standard errors, the paper's values marked."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    phis = sorted(est)
-    fig, axes = plt.subplots(2, 3, figsize=(12, 7), constrained_layout=True)
-    for ax, q in zip(axes.flat, QUANTITIES):
-        points = [(p, est[p][q.key]) for p in phis if est[p].get(q.key) is not None]
-        ax.errorbar([p for p, _ in points], [e.mean for _, e in points],
-                    yerr=[e.se for _, e in points], fmt="o-", capsize=3, label="ours")
-        if q.key == "contact_share":
-            ax.plot(*zip(*PAPER_CROSSINGS), "r*", ms=12, label="paper")
-        elif isinstance(q.value, Paper):
-            ax.axhspan(q.value.value - q.value.precision, q.value.value + q.value.precision,
-                       color="r", alpha=0.15)
-            ax.axhline(q.value.value, color="r", ls="--", label=f"paper: {q.paper}")
-        elif q.value is not None:
-            ax.axhline(q.value, color="r", ls=":", label=f"paper: {q.paper}")
-        for c in cal.crossings[PAPER_CROSSINGS[0][0]][:1]:
-            ax.axvspan(c.phi - c.se, c.phi + c.se, color="grey", alpha=0.2)
-            ax.axvline(c.phi, color="grey", lw=1,
-                       label=f"ours at the paper's {PAPER_CROSSINGS[0][1]:g}")
-        ax.set_xlabel("phi")
-        ax.set_ylabel(q.heading)
-        ax.legend(fontsize=7)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
 
 
 def parse_phis(text, parser):
@@ -376,6 +365,10 @@ def main(argv=None, prog=None):
     engine = (["--engine", args.engine] if args.engine else []) + (
         ["--ranks-per-realisation", str(args.ranks_per_realisation)]
         if args.ranks_per_realisation else [])
+    other = other_scans(args.out, phis, args.N, args.realisations)
+    if other:
+        parser.error(f"--out {args.out} holds realisations of other settings (another --N?): "
+                     + ", ".join(other))
     if not args.no_run:
         for phi in phis:
             print(f"phi-scan: phi {phi_name(phi)}", flush=True)

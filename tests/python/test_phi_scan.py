@@ -254,3 +254,24 @@ def test_realisations_of_other_settings_are_refused(tmp_path, capsys):
         assert "holds realisations of other settings" in err
         assert all(os.path.join(folder, f"words.r{s}.json") in err for s in (1, 2, 3, 4))
 
+
+
+def test_a_failed_driver_run_ends_the_scan_naming_its_log(tmp_path, monkeypatch):
+    calls = []
+
+    class Done:
+        returncode = 1
+
+    def fake_run(command, **kwargs):
+        calls.append(command)
+        kwargs["stdout"].write("Traceback: the driver failed\n")
+        return Done()
+    monkeypatch.setattr(phi_scan.subprocess, "run", fake_run)
+    with pytest.raises(SystemExit) as e:
+        phi_scan.main(["--out", str(tmp_path), "--phis", "0.47,0.50", "--jobs", "2"])
+    log = os.path.join(str(tmp_path), "phi_0.47.log")
+    assert str(e.value.code) == f"phi-scan: phi 0.47: the driver failed (exit code 1), see {log}"
+    assert len(calls) == 1          # not on to 0.50
+    assert calls[0][1:3] == ["-m", "lubcontact.reversal"]
+    assert calls[0][3:] == phi_scan.driver_args(0.47, str(tmp_path), jobs=2)
+    assert "the driver failed" in open(log).read()

@@ -32,6 +32,8 @@ def draw(est, cal, path):
             ax.axvspan(c.phi - c.se, c.phi + c.se, color="grey", alpha=0.2)
             ax.axvline(c.phi, color="grey", lw=1,
                        label=f"ours at the paper's {PAPER_CROSSINGS[0][1]:g}")
+        if q.key == "eta_r":
+            ax.set_yscale("log")    # it grows steeply towards jamming
         ax.set_xlabel("phi")
         ax.set_ylabel(q.heading)
         ax.legend(fontsize=7)

@@ -57,7 +57,7 @@ def mean_se(cell):
     return float(mean), float(se)
 
 
-PHIS = (0.45, 0.47, 0.50, 0.52, 0.54, 0.56)
+PHIS = tuple(float(p) for p in phi_scan.PHIS.split(","))
 
 
 def test_means_standard_errors_and_the_table(tmp_path, capsys):

@@ -2,7 +2,7 @@
 at every phi of a scan, and the phi at which ours reads the paper's contact share.
 
     PYTHONPATH=python /usr/bin/python3 -m lubcontact.reversal phi-scan \\
-        [--phis 0.45,0.47,...] [--N 2000] [--realisations 4] [--jobs J] \\
+        [--phis 0.42,0.45,...] [--N 2000] [--realisations 4] [--jobs J] \\
         [--engine E] [--ranks-per-realisation M] [--out DIR] [--no-run]
 
 Each phi is one run of the driver with --resume (paper scale, SETTINGS; its log
@@ -30,7 +30,7 @@ from . import cli, engines, measure, runner
 from .criteria import CRITERIA, Paper, agrees
 from .protocol import SCALES
 
-PHIS = "0.45,0.47,0.50,0.52,0.54,0.56"
+PHIS = "0.42,0.45,0.47,0.48,0.50,0.52,0.54,0.56"
 PHI_MAX = 0.64          # random close packing: no steady shear flow above it
 RATE = 0.001            # St 1e-2
 # the driver's settings of every phi after --scale paper (paper scale: pre-shear 6,

@@ -65,6 +65,7 @@ N2000 = ["--override", "N", "2000", "--override", "post_strain", "0.3"]
 # the paper's N for one realisation: the steady state and the transient to 1e-2
 N5000 = ["--override", "N", "5000", "--override", "post_strain", "0.11", "--realisations", "1"]
 STOCK = ["--override", "model", "stock"]
+PAPER_SCALE = ["--scale", "paper", "--override", "pre_strain", "6"]
 # pre-shear 0.5 (steady from about 0.2 at N 5000), rest 0.1, to 0.11 after reversal
 SHORT = ["--override", "pre_strain", "0.5", "--override", "rest_strain", "0.1",
          "--override", "post_strain", "0.11"]
@@ -95,9 +96,11 @@ VARIANTS = [
     Variant("legacy_n5000", "legacy_spin_offset yes, N 5000",
             pair_options("legacy_spin_offset yes") + N5000),
     # the paper's N and protocol lengths, as the paper scale runs them (docs/performance.md
-    # section 7); --override rates and --realisations of BASE still apply
+    # section 7): BASE's rates and realisations apply, its pre-shear of 1.5 does not
     Variant("paper_scale", "paper scale: N 5000, pre-shear 6, rest 2/gdot (until still)",
-            ["--scale", "paper"]),
+            PAPER_SCALE),
+    Variant("legacy_paper_scale", "legacy_spin_offset yes, paper scale",
+            PAPER_SCALE + pair_options("legacy_spin_offset yes")),
     # it costs about 17 times pair lubcontact per step: a shorter protocol
     Variant("stock", "LAMMPS's gran/hooke/history + lubricate/poly (pre-shear 1)",
             STOCK + ["--override", "pre_strain", "1.0", "--override", "post_strain", "0.12"]),
@@ -117,7 +120,7 @@ FIGURES = {"stokes": ["default", "st5e-3", "stokes"],
            "legacy": ["default", "legacy", "legacy_st5e-3", "legacy_stokes"],
            "protocol": ["default", "dt_half", "unbroken", "pre6"],
            "size": ["default", "legacy", "n2000", "legacy_n2000", "n5000", "legacy_n5000",
-                    "paper_scale"],
+                    "paper_scale", "legacy_paper_scale"],
            "stock": ["default", "legacy", "stock"],
            "short": ["legacy", "legacy_short", "stock", "stock_short", "legacy_n5000",
                      "stock_n5000"]}

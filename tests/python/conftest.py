@@ -259,3 +259,13 @@ def same_resumed_table(reference, resumed):
     """Whether the text of a resumed run's in.reversal table is the uninterrupted
     run's, byte for byte (against 29Sep2021 and 4Feb2025 alike)."""
     return reference == resumed
+
+
+def rows_of(path):
+    """{first cell: [cells]} of the markdown tables in path."""
+    rows = {}
+    for line in open(path).read().splitlines():
+        if line.startswith("| ") and not line.startswith("|---"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            rows.setdefault(cells[0], []).append(cells)
+    return rows

@@ -9,6 +9,7 @@ from scipy import stats
 
 from lubcontact.reversal import fidelity, significance
 from lubcontact.reversal.measure import Estimate
+from conftest import rows_of
 from test_convergence import write_ensemble
 from test_reversal import synthetic_reversal
 
@@ -21,16 +22,6 @@ def study_folder(out, name, finished=(1, 2), **changes):
         with open(os.path.join(folder, f"log.r{seed}"), "w") as f:
             f.write("reversal: done, output in r.dat\n")
     return folder
-
-
-def rows_of(path):
-    """{first cell: [cells]} of the markdown tables in path."""
-    rows = {}
-    for line in open(path).read().splitlines():
-        if line.startswith("| ") and not line.startswith("|---"):
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            rows.setdefault(cells[0], []).append(cells)
-    return rows
 
 
 def test_tables_mark_what_differs_from_default(tmp_path):

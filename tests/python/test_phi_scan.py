@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from lubcontact.reversal import cli, measure, phi_scan
+from conftest import rows_of
 from test_reversal import synthetic_reversal
 
 # per-seed offsets of every steady value: their mean is 0, their SE known
@@ -41,15 +42,6 @@ def write_phi(out, phi, seeds=(1, 2, 3, 4), done=(1, 2, 3, 4)):
         with open(os.path.join(folder, f"log.r{seed}"), "w") as f:
             f.write("reversal: done, output in r.dat\n" if seed in done else "Step\n")
     return folder
-
-
-def rows_of(path):
-    rows = {}
-    for line in open(path).read().splitlines():
-        if line.startswith("| ") and not line.startswith("|---"):
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            rows.setdefault(cells[0], []).append(cells)
-    return rows
 
 
 def mean_se(cell):

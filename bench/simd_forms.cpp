@@ -49,8 +49,9 @@ int main()
     in.c[3][i] = r * r;
     for (int k = 4; k < 16; k++) in.c[k][i] = 0.1 * u(g);
   }
-  PairStep s{Lubrication::Full, PumpForm::Seed, Series::JeffreyOnishi, ShearVelocity::Surface,
-             true, Vec3{0.0, 0.0, 0.0}, 0.1, 1e-3, true, GapScale::Absolute};
+  PairStep s = default_pair_step();
+  s.dt = 1e-3;
+  s.update_history = true;
   PairModel m; set_coefficients(m, {0.1, 0.001, 0.05, 2e4, 5714.0, 0.2, 0.0}, s); set_radii(m, 0.5, 0.5, s);
   double tb[15], to[15];
   for (int rep = 0; rep < 15; rep++) {

@@ -514,6 +514,22 @@ struct PairStep {
   GapScale gap_scale;
 };
 
+// The pair style's defaults (docs/pair_lubcontact.rst, Default), outside a run:
+// no timestep, no history increments.
+inline PairStep default_pair_step()
+{
+  return {Lubrication::Full,
+          PumpForm::Seed,
+          Series::JeffreyOnishi,
+          ShearVelocity::Surface,
+          true,
+          {0.0, 0.0, 0.0},
+          0.1,
+          0.0,
+          false,
+          GapScale::Absolute};
+}
+
 // The pair's h_min and h_max, from the coefficients and the radii.
 inline void set_gap_lengths(PairModel &m, const PairStep &step)
 {

@@ -72,14 +72,15 @@ PairLubContact::PairLubContact(LAMMPS *lmp) : Pair(lmp)
   single_extra = NSINGLE;
   svector = new double[NSINGLE];
 
-  lubrication = Lubrication::Full;
-  pump_form = PumpForm::Seed;
-  series = Series::JeffreyOnishi;
-  shear_velocity = ShearVelocity::Surface;
-  gap_scale = GapScale::Absolute;
-  lubricate_overlaps = true;
-  legacy_spin = false;
-  overlap_limit = 0.1;
+  const LubContact::PairStep defaults = LubContact::default_pair_step();
+  lubrication = defaults.level;
+  pump_form = defaults.form;
+  series = defaults.series;
+  shear_velocity = defaults.shear_velocity;
+  gap_scale = defaults.gap_scale;
+  lubricate_overlaps = defaults.lubricate_overlaps;
+  legacy_spin = false;    // defaults.lubrication_spin_offset is zero
+  overlap_limit = defaults.overlap_limit;
   estimate_flag = 1;
   kernel = Kernel::Auto;
   use_batches = kernel_reported = false;

@@ -26,17 +26,7 @@ int main(int argc, char **argv)
   }
   double number[4 + NCOEFF];
   for (int k = 0; k < nfixed; k++) number[k] = std::strtod(argv[1 + k], nullptr);
-  // the pair style's defaults
-  PairStep step{Lubrication::Full,
-                PumpForm::Seed,
-                Series::JeffreyOnishi,
-                ShearVelocity::Surface,
-                true,
-                {0.0, 0.0, 0.0},
-                0.1,
-                0.0,
-                false,
-                GapScale::Absolute};
+  PairStep step = default_pair_step();
   for (int k = 1 + nfixed; k + 1 < argc; k += 2) {
     const std::string key = argv[k], value = argv[k + 1];
     if (key == "lubrication" && (value == "none" || value == "squeeze" || value == "full"))

@@ -166,8 +166,16 @@ PairStep step_of(Lubrication level, PumpForm form, bool update_history,
                  ShearVelocity shear_velocity = ShearVelocity::Surface,
                  bool lubricate_overlaps = true, GapScale gap_scale = GapScale::Absolute)
 {
-  return {level, form, series,         shear_velocity, lubricate_overlaps, Vec3{0.0, 0.0, 0.0},
-          0.1,   1e-3, update_history, gap_scale};
+  PairStep step = default_pair_step();
+  step.level = level;
+  step.form = form;
+  step.series = series;
+  step.shear_velocity = shear_velocity;
+  step.lubricate_overlaps = lubricate_overlaps;
+  step.dt = 1e-3;
+  step.update_history = update_history;
+  step.gap_scale = gap_scale;
+  return step;
 }
 
 PairModel model_of(const PairCoefficients &c, double ai, double aj, const PairStep &step)

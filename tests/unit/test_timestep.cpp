@@ -254,16 +254,12 @@ namespace {
 
 PairStep settings(Lubrication level = Lubrication::Full, GapScale scale = GapScale::Absolute)
 {
-  return {level,
-          PumpForm::Seed,
-          Series::JeffreyOnishi,
-          ShearVelocity::Surface,
-          true,
-          {0.0, 0.0, 0.0},
-          0.1,
-          1e-4,
-          true,
-          scale};
+  PairStep step = default_pair_step();
+  step.level = level;
+  step.dt = 1e-4;
+  step.update_history = true;
+  step.gap_scale = scale;
+  return step;
 }
 
 // eta h_min h_max k_n k_t mu_p k_rep

@@ -27,7 +27,7 @@ SHORT = ["-var", "N", "100", "-var", "pre_strain", "0.03", "-var", "rest_strain"
 # reads, which cannot be checkpointed; every other one is in the identity
 NOT_IDENTITY = {"out", "pdf_prefix", "images", "image_prefix", "out_packing", "checkpoint",
                 "checkpoint_every", "resume", "checkpoint_quit", "stress_target",
-                "stress_tau", "stress_pre_strain", "q", "dq"}
+                "stress_tau", "stress_pre_strain", "q", "dq", "stop_after", "branch_from"}
 
 
 def deck(tmp_path, name, *words, check=True, prefix=None):

@@ -145,6 +145,9 @@ def test_the_decks_define_what_the_wrapper_sets_with_index_only():
     (["--checkpoint-every", "100", "--no-checkpoints"], "takes no --no-checkpoints"),
     (["--override", "checkpoint", "x"], "--override checkpoint x: the engine sets checkpoint"),
     (["--override", "resume", "yes"], "--override resume yes: the engine sets resume"),
+    (["--override", "stop_after", "pre_shear"],
+     "--override stop_after pre_shear: the engine sets stop_after"),
+    (["--override", "branch_from", "x"], "--override branch_from x: the engine sets branch_from"),
 ])
 def test_bad_engine_input_is_refused_before_anything_is_written(tmp_path, capsys, words,
                                                                 message):

@@ -38,8 +38,9 @@ LOG_VAR = "lubcontact_log"      # the wrapper's world variable of the partitions
 # what in.reversal cannot checkpoint (it stops with a checkpoint prefix and says why):
 # the realisations of a case with one of these -var values run without checkpoints
 UNCHECKPOINTABLE = (("control", "stress"), ("sampling", "print"), ("model", "stock"))
-# deck variables of the checkpoints that only the engine passes (--override refuses them)
-ENGINE_VARS = ("checkpoint", "checkpoint_every", "resume")
+# deck variables of the checkpoints that only the engine passes (--override refuses them;
+# stop_after and branch_from make the restart protocol's trunks and branches)
+ENGINE_VARS = ("checkpoint", "checkpoint_every", "resume", "stop_after", "branch_from")
 
 
 class Engine:
@@ -129,7 +130,8 @@ def from_args(args, parser):
     for name, value in getattr(args, "override", ()):
         if name in ENGINE_VARS:
             parser.error(f"--override {name} {value}: the engine sets {name} itself "
-                         "(--checkpoint-every STEPS, --no-checkpoints, --resume)")
+                         "(--checkpoint-every STEPS, --no-checkpoints, --resume; stop_after and "
+                         "branch_from: the restart protocol's trunks and branches)")
     mpirun = shlex.split(args.mpirun)
     if not mpirun:
         parser.error("--mpirun: expected the words launching N ranks, e.g. 'mpirun -np'")

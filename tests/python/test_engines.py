@@ -7,6 +7,8 @@ import os
 import re
 import subprocess
 import sys
+import threading
+import time
 
 import pytest
 
@@ -277,3 +279,68 @@ def test_local_print_command_is_mpirun_per_realisation(tmp_path, capsys):
     assert lines[1].endswith(f" -var set base -var checkpoint {d}/ckpt.r2")
     assert not (d / "r1.dat").exists() and (d / "words.r1.json").exists()
 
+
+
+def test_a_branch_starts_from_its_trunk_once_the_trunk_has_finished(tmp_path, monkeypatch):
+    settings = reversal.SCALES["quick"]
+    trunk = dict(key="trunk", dir=str(tmp_path / "trunk"), settings=settings, rate=0.01,
+                 extra=["-var", "stop_after", "pre_shear"])
+    branches = [dict(key=k, dir=str(tmp_path / k), settings=settings, rate=0.01,
+                     branch_from=trunk["dir"]) for k in ("a", "b")]
+    engine = engines.Engine(jobs=2)
+    # the branch_from words: the trunk's checkpoint of the same seed, until it has its own
+    assert engines.checkpoint_words(branches[0], 2, engine, resume=True) == \
+        ["-var", "checkpoint", os.path.join(branches[0]["dir"], "ckpt.r2"),
+         "-var", "branch_from", os.path.join(trunk["dir"], "ckpt.r2")]
+    os.makedirs(branches[0]["dir"])
+    open(os.path.join(branches[0]["dir"], "ckpt.r2.state"), "w").close()
+    assert engines.checkpoint_words(branches[0], 2, engine, resume=True)[-3:] == \
+        ["-var", "resume", "yes"]
+    assert "branch_from" not in engines.checkpoint_words(branches[0], 2, engine, True)
+    os.remove(os.path.join(branches[0]["dir"], "ckpt.r2.state"))
+    # where it starts from does not change what is simulated
+    assert runner.identity(["-var", "branch_from", "x"]) == runner.identity([])
+    events, lock = [], threading.Lock()
+
+    def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None):
+        with lock:
+            events.append(("start", outdir, seed))
+        time.sleep(0.05)
+        with lock:
+            events.append(("end", outdir, seed))
+        if outdir == trunk["dir"] and seed == 2:
+            raise runner.Failed(f"{outdir}/log.r2 (exit code 1): killed")
+        return seed, os.path.join(outdir, f"r{seed}.dat"), 0.0
+
+    monkeypatch.setattr(runner, "run_one", run_one)
+    tasks = [(case, seed) for seed in (1, 2) for case in [trunk] + branches]
+    got = []
+    with pytest.raises(SystemExit) as failed:
+        for key, seed, _, _ in engines.launch(tasks, engine, resume=True):
+            got.append((key, seed))
+    # the trunks of seeds 1 and 2 first, two at a time; each branch after its trunk's end
+    assert [e[1:] for e in events[:2]] == [(trunk["dir"], 1), (trunk["dir"], 2)]
+    for b in branches:
+        assert events.index(("start", b["dir"], 1)) > events.index(("end", trunk["dir"], 1))
+        assert ("start", b["dir"], 2) not in events     # its trunk failed: not run
+        assert f"{b['dir']}/log.r2: not run, its trunk {trunk['dir']}/log.r2" in \
+            str(failed.value)
+    assert sorted(got) == [("a", 1), ("b", 1), ("trunk", 1)]
+
+
+def test_a_stopped_trunk_has_finished_at_its_stop_line_and_phase_1_checkpoint(tmp_path):
+    d = str(tmp_path)
+    case = dict(dir=d, extra=["-var", "stop_after", "pre_shear"])
+    (tmp_path / "r1.dat").write_text("# phase strain\n")
+    (tmp_path / "log.r1").write_text("in.reversal: stop_after pre_shear: stopping after "
+                                     "checkpoint 3 at the end of phase 1 (x.state)\n")
+    assert not runner.case_finished(case, 1)            # no checkpoint
+    (tmp_path / "ckpt.r1.state").write_text("variable ck_label string phase1_loop\n")
+    assert not runner.case_finished(case, 1)            # not phase 1's end
+    (tmp_path / "ckpt.r1.state").write_text("variable ck_gen equal 3\n"
+                                            "variable ck_label string phase1_end\n")
+    assert runner.case_finished(case, 1)
+    # nor is it a finished run of the whole protocol, nor a whole run a stopped one
+    assert not runner.case_finished(dict(case, extra=[]), 1)
+    (tmp_path / "log.r1").write_text("reversal: done, output in r1.dat\n")
+    assert runner.case_finished(dict(case, extra=[]), 1) and not runner.case_finished(case, 1)

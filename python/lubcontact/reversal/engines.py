@@ -19,7 +19,8 @@ realisation seed keeps them under DIR/ckpt.r<seed>, every checkpoint_every steps
 of the deck's default or of --checkpoint-every STEPS (--no-checkpoints: none;
 nor for what the deck cannot checkpoint, UNCHECKPOINTABLE); on --resume one
 whose DIR/ckpt.r<seed>.state exists continues from it (-var resume yes), its
-earlier log kept as log.r<seed>.<k>.
+earlier log kept as log.r<seed>.<k>.  A case with branch_from (a folder) starts each
+seed from that folder's ckpt.r<seed> (-var branch_from; local: once that run has ended).
 """
 
 import concurrent.futures
@@ -175,16 +176,20 @@ def resumes(case, seed, resume):
 
 
 def checkpoint_words(case, seed, engine, resume):
-    """The checkpoint -var words of realisation seed of case (the shared contract's names)."""
+    """The checkpoint -var words of realisation seed of case (the shared contract's names).
+    A case with branch_from (the folder of a run stopped with stop_after pre_shear) starts
+    from that folder's ckpt.r<seed> (-var branch_from), unless it continues from its own."""
     prefix = checkpoint_prefix(case["dir"], seed)
     again = resumes(case, seed, resume)
     keep = engine.checkpoints and no_checkpoints_reason(case) is None
+    branch = [] if again or not case.get("branch_from") else \
+        ["-var", "branch_from", checkpoint_prefix(case["branch_from"], seed)]
     if not keep and not again:
-        return []
+        return branch
     words = ["-var", "checkpoint", prefix]
     if keep and engine.checkpoint_every is not None:
         words += ["-var", "checkpoint_every", str(engine.checkpoint_every)]
-    return words + (["-var", "resume", "yes"] if again else [])
+    return words + (["-var", "resume", "yes"] if again else branch)
 
 
 def keep_log(case_dir, seed):
@@ -232,28 +237,55 @@ def local_launch(engine):
 
 
 def run_local(tasks, engine, resume):
-    """The local pool; the realisations that failed or stopped before their end are named
-    together, with the deck's last message of each, once the others have run."""
+    """The local pool, engine.jobs at a time, the first task of tasks' order that can start
+    first: a branch (case branch_from) once its trunk among tasks has finished (not at all
+    if the trunk failed).  The realisations that failed or stopped before their end are
+    named together, with the deck's last message of each, once the others have run."""
     launch_words = local_launch(engine)
+    more = dict(launch=launch_words) if launch_words else {}    # runner.run_one's default
+    trunks = [runner.trunk_of(tasks, k) for k in range(len(tasks))]
+    state = ["waiting"] * len(tasks)        # then running, done or failed
     failed = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=engine.jobs) as pool:
         futures = {}
-        for case, seed in tasks:
-            ckpt = checkpoint_words(case, seed, engine, resume)
-            if "resume" in ckpt:
-                keep_log(case["dir"], seed)
-            more = dict(launch=launch_words) if launch_words else {}    # runner.run_one's default
-            futures[pool.submit(runner.run_one, case["settings"], case["rate"], seed, case["dir"],
-                                list(case.get("extra", ())) + ckpt,
-                                case.get("image_prefix") if seed == 1 else None,
-                                **more)] = case["key"]
-        for future in concurrent.futures.as_completed(futures):
-            try:
-                seed, out, wall = future.result()
-            except runner.Failed as failure:
-                failed.append(str(failure))
-                continue
-            yield futures[future], seed, out, wall
+
+        def start_ready():
+            for k, (case, seed) in enumerate(tasks):
+                j = trunks[k]
+                if state[k] != "waiting" or (j is not None and state[j] in ("waiting", "running")):
+                    continue
+                if j is not None and state[j] == "failed":
+                    state[k] = "failed"
+                    failed.append(f"{os.path.join(case['dir'], f'log.r{seed}')}: not run, its "
+                                  f"trunk {os.path.join(tasks[j][0]['dir'], f'log.r{seed}')} "
+                                  "did not finish")
+                    continue
+                if len(futures) >= engine.jobs:
+                    continue        # marks the branches of failed trunks all the same
+                if "resume" in checkpoint_words(case, seed, engine, resume):
+                    keep_log(case["dir"], seed)
+                words = list(case.get("extra", ())) + checkpoint_words(case, seed, engine, resume)
+                futures[pool.submit(runner.run_one, case["settings"], case["rate"], seed,
+                                    case["dir"], words,
+                                    case.get("image_prefix") if seed == 1 else None,
+                                    **more)] = k
+                state[k] = "running"
+
+        start_ready()
+        while futures:
+            done, _ = concurrent.futures.wait(futures,
+                                              return_when=concurrent.futures.FIRST_COMPLETED)
+            for future in done:
+                k = futures.pop(future)
+                try:
+                    seed, out, wall = future.result()
+                except runner.Failed as failure:
+                    state[k] = "failed"
+                    failed.append(str(failure))
+                    continue
+                state[k] = "done"
+                yield tasks[k][0]["key"], seed, out, wall
+            start_ready()
     if failed:
         raise SystemExit("reversal: these realisations did not finish (--resume runs them "
                          "again, from their checkpoints where they have one):\n  "

@@ -80,8 +80,10 @@ def deck_words(settings, rate, seed, extra=()):
 
 # deck variables that say where the output goes, add pictures or keep checkpoints,
 # not what is simulated
+# (branch_from: the checkpoint a run starts from, which gives the table of one run
+# from strain 0 with checkpoints at the same steps)
 OUTPUT_VARS = ("out", "pdf_prefix", "images", "image_prefix", "checkpoint", "checkpoint_every",
-               "resume", "checkpoint_quit")
+               "resume", "checkpoint_quit", "branch_from")
 
 
 def identity(words):
@@ -124,7 +126,7 @@ def run_one(settings, rate, seed, outdir, extra=(), image_prefix=None, launch=()
     log = os.path.join(outdir, f"log.r{seed}")
     code = subprocess.run(list(launch) + deck_command("in.reversal", log, words),
                           cwd=deck_dir()).returncode
-    if code or not finished(outdir, seed):
+    if code or not finished(outdir, seed, stop_after(extra)):
         raise Failed(f"{log} (exit code {code}): {deck_message(log)}")
     return seed, os.path.join(outdir, f"r{seed}.dat"), time.time() - start
 
@@ -145,13 +147,46 @@ def deck_message(log):
     return said
 
 
-def finished(case_dir, seed):
-    """Whether realisation seed in case_dir ran to its end (its log says so)."""
+END_LINE = "reversal: done"
+# what in.reversal prints when stop_after pre_shear ends it after phase 1's checkpoint
+STOP_LINE = "in.reversal: stop_after pre_shear: stopping after checkpoint"
+
+
+def stop_after(words):
+    """The -var stop_after of deck words (None when they give none)."""
+    return identity(list(words))["variables"].get("stop_after")
+
+
+def checkpoint_label(case_dir, seed):
+    """ck_label of the checkpoint case_dir/ckpt.r<seed>.state (None if there is none)."""
+    path = os.path.join(case_dir, f"ckpt.r{seed}.state")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        for line in f:
+            words = line.split()
+            if words[:3] == ["variable", "ck_label", "string"] and len(words) > 3:
+                return words[3].strip("'\"")
+    return None
+
+
+def finished(case_dir, seed, stop=None):
+    """Whether realisation seed in case_dir ran to its end (its log says so); with stop
+    pre_shear (a run of stop_after pre_shear), whether its log has the stop line and its
+    checkpoint is the one at the end of phase 1."""
     log = os.path.join(case_dir, f"log.r{seed}")
     if not os.path.exists(log) or not os.path.exists(os.path.join(case_dir, f"r{seed}.dat")):
         return False
     with open(log) as f:
-        return "reversal: done" in f.read()
+        text = f.read()
+    if stop in (None, "none"):
+        return END_LINE in text
+    return STOP_LINE in text and checkpoint_label(case_dir, seed) == "phase1_end"
+
+
+def case_finished(case, seed):
+    """finished() of realisation seed of a case, by its own -var stop_after."""
+    return finished(case["dir"], seed, stop_after(case.get("extra", ())))
 
 
 class Unfinished(SystemExit):
@@ -167,11 +202,23 @@ def check_finished(tasks):
         table, log = (os.path.join(case["dir"], name) for name in (f"r{seed}.dat", f"log.r{seed}"))
         if not os.path.exists(table):
             bad.append(table + " (missing)")
-        elif os.path.exists(log) and not finished(case["dir"], seed):
+        elif os.path.exists(log) and not case_finished(case, seed):
             bad.append(log + " (no 'reversal: done')")
     if bad:
         raise Unfinished("reversal: --no-run: these realisations did not finish: "
                          + ", ".join(bad) + "; run them with --resume")
+
+
+def trunk_of(tasks, k):
+    """The index in tasks of the run task k branches from (the same seed in the folder of
+    its case's branch_from), or None (no branch_from, or that run is not among tasks)."""
+    case, seed = tasks[k]
+    trunk = case.get("branch_from")
+    for j, (other, other_seed) in enumerate(tasks):
+        if trunk and other_seed == seed and os.path.abspath(other["dir"]) == \
+                os.path.abspath(trunk):
+            return j
+    return None
 
 
 def words_file(case_dir, seed):
@@ -225,12 +272,12 @@ def run_cases(cases, realisations, jobs, reuse=False, resume=False, share_from=N
         check_finished(tasks)
     if reuse or resume:
         for case, seed in tasks:
-            if reuse or finished(case["dir"], seed):
+            if reuse or case_finished(case, seed):
                 results[case["key"]].append(
                     analysis.read_table(os.path.join(case["dir"], f"r{seed}.dat")))
         if reuse:
             return results
-        tasks = [(case, seed) for case, seed in tasks if not finished(case["dir"], seed)]
+        tasks = [(case, seed) for case, seed in tasks if not case_finished(case, seed)]
         print(f"reversal: resuming, {len(tasks)} realisations left to run", flush=True)
     if share_from:
         left = []

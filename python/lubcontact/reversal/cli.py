@@ -6,7 +6,8 @@
                                             [--engine local|partition|slurm] [--print-command]
                                             [--ranks-per-realisation M] [--checkpoint-every STEPS]
                                             [--no-checkpoints]
-    /usr/bin/python3 -m lubcontact.reversal fidelity|convergence|compare|drag-check|phi-scan ...
+    /usr/bin/python3 -m lubcontact.reversal fidelity|convergence|compare|drag-check|phi-scan|
+                                            restart-protocol ...
 
 Each realisation is in.reversal (examples/reversal/, shipped with the package)
 run by lmp_lubcontact with its own seed (its own packing), on M MPI ranks
@@ -47,9 +48,10 @@ with --scale paper it keeps it in --cost-file (default: cost_paper.json in
 DIR's parent folder), and every later Fig. 1 report that finds it there quotes it.
 
 The studies built on the driver's output are its subcommands (SUBCOMMANDS),
-each also a module of its own: fidelity, convergence, compare, drag-check and
-phi-scan (python3 -m lubcontact.reversal fidelity ... is python3 -m
-lubcontact.reversal.fidelity ..., phi-scan is lubcontact.reversal.phi_scan).
+each also a module of its own: fidelity, convergence, compare, drag-check,
+phi-scan and restart-protocol (python3 -m lubcontact.reversal fidelity ... is
+python3 -m lubcontact.reversal.fidelity ..., phi-scan is
+lubcontact.reversal.phi_scan, restart-protocol lubcontact.reversal.restart_protocol).
 """
 
 import argparse
@@ -210,6 +212,9 @@ SUBCOMMANDS = {
     "phi-scan": ("lubcontact.reversal.phi_scan", "the steady state against the volume "
                  "fraction (docs/phi_scan.md): the driver's runs of each phi and the phi at "
                  "which ours reads the paper's contact share"),
+    "restart-protocol": ("lubcontact.reversal.restart_protocol", "the restart protocol "
+                         "(docs/restart_protocol.md): one pre-shear per realisation, every "
+                         "way of stopping and reversing the flow continued from it"),
 }
 
 

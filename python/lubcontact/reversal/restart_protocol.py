@@ -200,7 +200,7 @@ def report(groups, realisations, out, settings_text, figure=True):
              "error over the n realisations, at the table's point nearest in log strain to "
              "each strain after reversal; steady: the means over the second half of the "
              "pre-shear's points (those of the Fig. 1 report). spin: in.reversal's column "
-             "spin, the spheres' mean spin about z over the flow's. Written by "
+             "spin, the spheres' mean spin about z over the present flow's. Written by "
              "`python3 -m lubcontact.reversal restart-protocol`.", ""]
     lines += table_lines(groups, realisations)
     if figure:
@@ -291,7 +291,8 @@ def main(argv=None, prog=None):
         raise SystemExit("restart-protocol: these realisations did not finish: " + ", ".join(bad)
                          + ("; run them without --no-run" if args.no_run else ""))
     changed = "".join(f", {k} {v}" for k, v in args.override)
-    settings_text = (f"N {args.N}, {args.realisations} realisations (seeds 1 to "
+    settings_text = (f"N {args.N}, {args.realisations} realisation"
+                     f"{'s' if args.realisations > 1 else ''} (seeds 1 to "
                      f"{args.realisations}) per model and St; the paper scale's pre-shear "
                      "(strain 6, its first 4 at 5 gdot) and rest (2/gdot, ended once still), "
                      f"the reversed shear to strain {POST_STRAIN:g} with "

@@ -43,7 +43,7 @@ def draw(groups, realisations, path):
         ax.set_title(f"{first['model']}, St {restart_protocol.st_name(first['st'])}")
         ax.set_xlabel("strain after reversal")
         ax.legend(fontsize=8)
-    axes[0][0].set_ylabel("sigma^l / steady sigma")
+    axes[0][0].set_ylabel(r"$\sigma^l$ / steady $\sigma$")
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -156,7 +156,8 @@ def test_the_report_s_numbers(tmp_path, monkeypatch):
     col = {h: header.index(h) for _, h in rp.COLUMNS}
     got = {}
     for row in rows["rate_spin"]:
-        got[row[1].split(" ")[0]] = row
+        if row[1] == "steady" or "point at" in row[1]:      # not the differences' rows
+            got[row[1].split(" ")[0]] = row
     seeds = (1, 2, 3)
     for g in ("1e-05", "0.001", "0.1"):
         row = got[g]
@@ -176,9 +177,37 @@ def test_the_report_s_numbers(tmp_path, monkeypatch):
     assert cell(steady[col["sigma^l / steady sigma"]]) == pytest.approx((0.5, 0), abs=1e-9)
     assert cell(steady[col["spin"]]) == pytest.approx((1.0, 0), abs=1e-9)
     # the profile protocol's rows are its own (k 1)
-    profile = {r[1].split(" ")[0]: r for r in rows["profile"]}
+    profile = {r[1].split(" ")[0]: r for r in rows["profile"] if r[1] != "strain after reversal"}
     assert cell(profile["0.1"][col["sigma^l / steady sigma"]])[0] == pytest.approx(
         np.mean([SCALE[s] * 0.9 for s in seeds]), rel=2e-3)
+
+
+def test_the_paired_differences_and_holm_s_flags(tmp_path, monkeypatch):
+    out = str(tmp_path)
+    monkeypatch.setattr(runner, "run_one", fake_run_one([]))
+    assert rp.main(["--out", out, "--realisations", "3", "--models", "defaults",
+                    "--stokes", "5e-3"]) == 0
+    text = open(os.path.join(out, "restart_protocol.md")).read()
+    # 2 protocols x 5 strains x 4 columns; only the spins differ deterministically (by k - 1,
+    # the same for every seed: p = 0); sigma^l's difference, 4 SCALE (k 3 against 1, over
+    # 0.5), is far from zero but, over 3 seeds and 40 tests, not flagged
+    assert "The family of paired differences: 40 tested, 10 flagged" in text
+    rows = [r for r in rows_of(os.path.join(out, "restart_protocol.md"))["rate_spin"]
+            if r[1] == "0.001"]
+    assert len(rows) == 1
+    header = next(r for r in rows_of(os.path.join(out, "restart_protocol.md"))["protocol"]
+                  if "n" not in r)
+    col = {h: header.index(h) for _, h in rp.COLUMNS}
+    row = rows[0]
+    seeds = (1, 2, 3)
+    diff = np.array([SCALE[s] * 2.0 / 0.5 for s in seeds])
+    mean, se = cell(row[col["sigma^l / steady sigma^l"]])
+    assert mean == pytest.approx(diff.mean(), rel=2e-3)
+    assert se == pytest.approx(diff.std(ddof=1) / np.sqrt(3), rel=0.05)
+    assert not row[col["sigma^l / steady sigma^l"]].startswith("**")
+    spin = row[col["spin"]]
+    assert spin.startswith("**") and cell(spin.strip("*")) == pytest.approx((2.0, 0.0), abs=1e-12)
+    assert row[col["Z_hmin"]] == "0 ± 0"
 
 
 @pytest.mark.parametrize("words, said", [

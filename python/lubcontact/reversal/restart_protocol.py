@@ -25,6 +25,7 @@ import numpy as np
 from .. import analysis
 from . import cli, engines, measure, runner
 from .protocol import SCALES, shear_rate
+from .significance import FAMILY_RATE, holm, welch
 
 # the pair model: its defaults, or the spin offset of LAMMPS's lubricate/poly under
 # fix deform (docs/fidelity.md)
@@ -163,17 +164,63 @@ def estimates(case, realisations):
     return at, steady, per[0][0]["strain"]
 
 
-def text(est):
+def text(est, bold=False):
     if est is None or not np.isfinite(est.mean):
         return "-"
-    return f"{est.mean:.3g} ± {est.se:.2g}"
+    return f"**{est.mean:.3g} ± {est.se:.2g}**" if bold else f"{est.mean:.3g} ± {est.se:.2g}"
+
+
+def paired_differences(groups, realisations):
+    """{(group index, protocol, strain index, key): Estimate of the per-seed difference
+    from the group's first protocol}: the protocols of a seed share its pre-shear, so
+    their difference is paired, seed by seed."""
+    diffs = {}
+    for g, (_, branches) in enumerate(groups):
+        per = {case["protocol"]: [realisation_values(*steady_table(case, seed))[0]
+                                  for seed in range(1, realisations + 1)] for case in branches}
+        first = branches[0]["protocol"]
+        for case in branches[1:]:
+            for k in range(len(STRAINS)):
+                for key, _ in COLUMNS:
+                    diffs[(g, case["protocol"], k, key)] = measure.estimate(
+                        [v[key][k] - r[key][k] for v, r in zip(per[case["protocol"]], per[first])])
+    return diffs
+
+
+def flagged_differences(diffs):
+    """The differences Holm's procedure (over all of them) holds as more than chance:
+    each a paired t-test against zero (significance.welch against a zero estimate)."""
+    tested = {c: welch(d, measure.Estimate(0.0, 0.0, d.n)) for c, d in diffs.items()}
+    tested = {c: p for c, p in tested.items() if p is not None}
+    cells = list(tested)
+    return {c for c, r in zip(cells, holm([tested[c] for c in cells])) if r}, len(cells)
+
+
+def difference_lines(groups, g, diffs, bold):
+    """Group g's table of paired differences from its first protocol."""
+    branches = groups[g][1]
+    lines = [f"Paired differences from {branches[0]['protocol']} (mean ± SE over the seeds "
+             "of the per-seed difference; **bold**: flagged by Holm's procedure over every "
+             "difference of this report):", "",
+             "| protocol | strain after reversal | " + " | ".join(h for _, h in COLUMNS) + " |",
+             "|---|---|" + "---|" * len(COLUMNS)]
+    for case in branches[1:]:
+        for k, strain in enumerate(STRAINS):
+            cells = [text(diffs[(g, case["protocol"], k, c)], (g, case["protocol"], k, c) in bold)
+                     for c, _ in COLUMNS]
+            lines.append(f"| {case['protocol']} | {strain:g} | " + " | ".join(cells) + " |")
+    return lines + [""]
 
 
 def table_lines(groups, realisations):
     """The markdown tables, one per (model, St): every protocol's steady row and its rows
-    at STRAINS."""
-    lines = []
-    for _, branches in groups:
+    at STRAINS, then (with 2 or more realisations) the paired differences from the first
+    protocol."""
+    diffs = paired_differences(groups, realisations) if realisations > 1 else {}
+    bold, tests = flagged_differences(diffs)
+    lines = [f"The family of paired differences: {tests} tested, {len(bold)} flagged at a "
+             f"family-wise error rate of {FAMILY_RATE:.0%}.", ""] if diffs else []
+    for index, (_, branches) in enumerate(groups):
         first = branches[0]
         lines += [f"## {first['model']}, St {st_name(first['st'])} (gdot {first['rate']:g})", "",
                   "| protocol | strain after reversal | n | "
@@ -187,6 +234,8 @@ def table_lines(groups, realisations):
                              f"{realisations} | " + " | ".join(text(at[c][k]) for c, _ in COLUMNS)
                              + " |")
         lines.append("")
+        if diffs and len(branches) > 1:
+            lines += difference_lines(groups, index, diffs, bold)
     return lines
 
 

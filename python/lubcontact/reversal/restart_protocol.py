@@ -154,10 +154,14 @@ def realisation_values(table, pre):
     return values, steady
 
 
-def estimates(case, realisations):
+def per_seed(case, realisations):
+    """[realisation_values()] of a branch's seeds 1 to realisations."""
+    return [realisation_values(*steady_table(case, seed)) for seed in range(1, realisations + 1)]
+
+
+def estimates(per):
     """{key: [measure.Estimate at each strain]}, {key: Estimate of the steady value}, and
-    the table's strains nearest to STRAINS (realisation 1's) of a branch."""
-    per = [realisation_values(*steady_table(case, seed)) for seed in range(1, realisations + 1)]
+    the table's strains nearest to STRAINS (realisation 1's) of a branch's per_seed()."""
     at = {key: [measure.estimate([v[key][k] for v, _ in per]) for k in range(len(STRAINS))]
           for key, _ in COLUMNS}
     steady = {key: measure.estimate([s[key] for _, s in per]) for key, _ in COLUMNS}
@@ -170,20 +174,19 @@ def text(est, bold=False):
     return f"**{est.mean:.3g} ± {est.se:.2g}**" if bold else f"{est.mean:.3g} ± {est.se:.2g}"
 
 
-def paired_differences(groups, realisations):
+def paired_differences(groups, per):
     """{(group index, protocol, strain index, key): Estimate of the per-seed difference
-    from the group's first protocol}: the protocols of a seed share its pre-shear, so
-    their difference is paired, seed by seed."""
+    from the group's first protocol}, from per ({case key: per_seed()}): the protocols
+    of a seed share its pre-shear, so their difference is paired, seed by seed."""
     diffs = {}
     for g, (_, branches) in enumerate(groups):
-        per = {case["protocol"]: [realisation_values(*steady_table(case, seed))[0]
-                                  for seed in range(1, realisations + 1)] for case in branches}
-        first = branches[0]["protocol"]
+        first = [values for values, _ in per[branches[0]["key"]]]
         for case in branches[1:]:
+            values = [v for v, _ in per[case["key"]]]
             for k in range(len(STRAINS)):
                 for key, _ in COLUMNS:
                     diffs[(g, case["protocol"], k, key)] = measure.estimate(
-                        [v[key][k] - r[key][k] for v, r in zip(per[case["protocol"]], per[first])])
+                        [v[key][k] - r[key][k] for v, r in zip(values, first)])
     return diffs
 
 
@@ -216,7 +219,9 @@ def table_lines(groups, realisations):
     """The markdown tables, one per (model, St): every protocol's steady row and its rows
     at STRAINS, then (with 2 or more realisations) the paired differences from the first
     protocol."""
-    diffs = paired_differences(groups, realisations) if realisations > 1 else {}
+    per = {case["key"]: per_seed(case, realisations)
+           for _, branches in groups for case in branches}
+    diffs = paired_differences(groups, per) if realisations > 1 else {}
     bold, tests = flagged_differences(diffs)
     lines = [f"The family of paired differences: {tests} tested, {len(bold)} flagged at a "
              f"family-wise error rate of {FAMILY_RATE:.0%}.", ""] if diffs else []
@@ -226,7 +231,7 @@ def table_lines(groups, realisations):
                   "| protocol | strain after reversal | n | "
                   + " | ".join(h for _, h in COLUMNS) + " |", "|---|---|---|" + "---|" * len(COLUMNS)]
         for case in branches:
-            at, steady, strains = estimates(case, realisations)
+            at, steady, strains = estimates(per[case["key"]])
             lines.append(f"| {case['protocol']} | steady | {realisations} | "
                          + " | ".join(text(steady[k]) for k, _ in COLUMNS) + " |")
             for k, g in enumerate(STRAINS):

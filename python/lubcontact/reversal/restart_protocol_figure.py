@@ -23,8 +23,7 @@ def curves(case, realisations):
             strain = g
         per.append([analysis.value_at(g, y, x) for x in strain])
     per = np.array(per)
-    se = per.std(axis=0, ddof=1) / np.sqrt(len(per)) if len(per) > 1 else 0 * per[0]
-    return strain, per.mean(axis=0), se
+    return strain, per.mean(axis=0), analysis.standard_error(per)
 
 
 def draw(groups, realisations, path):
